@@ -1,0 +1,28 @@
+<launch>
+  <!-- The 2D simulator standing in for a TurtleBot3 Burger's bringup: /scan, /odom, /cmd_vel, tf, /clock. -->
+  <arg name="world" default="maze_physical" doc="shipped world name (arena_4x4, maze_physical) or path to a world YAML"/>
+  <arg name="mode" default="lockstep" doc="lockstep: one control period per /cmd_vel; realtime: wall clock x real_time_factor"/>
+  <arg name="seed" default="0" doc="seed of the simulator's single RNG (noise)"/>
+  <arg name="noise" default="none" doc="sensor/odometry noise profile: none or realistic (config/noise_*.yaml)"/>
+  <arg name="no_return" default="" doc="override the no-return value of /scan: inf or zero (empty: from the profile)"/>
+  <arg name="real_time_factor" default="1.0" doc="realtime mode: sim seconds per wall second"/>
+  <arg name="clock_rate" default="100.0" doc="realtime mode: /clock ticks per sim second"/>
+  <arg name="control_period" default="0.2" doc="s of sim time per step (the LDS-01 scan period)"/>
+  <arg name="cmd_vel_timeout" default="0.5" doc="realtime mode: stop when no /cmd_vel for this long (sim s)"/>
+  <arg name="config" default="$(find tb_stage_sim)/config/sim.yaml" doc="simulator physics and sensor model"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="tb_stage_sim" type="stage_sim_node" name="stage_sim" output="screen">
+    <rosparam command="load" file="$(arg config)" ns="sim"/>
+    <rosparam command="load" file="$(find tb_stage_sim)/config/noise_$(arg noise).yaml" ns="sim"/>
+    <param name="sim/control_period" value="$(arg control_period)"/>
+    <param name="sim/lidar/scan_time" value="$(arg control_period)"/>
+    <param if="$(eval arg('no_return') != '')" name="sim/lidar/no_return" value="$(arg no_return)"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="clock_rate" value="$(arg clock_rate)"/>
+    <param name="cmd_vel_timeout" value="$(arg cmd_vel_timeout)"/>
+  </node>
+</launch>

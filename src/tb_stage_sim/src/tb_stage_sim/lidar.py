@@ -1,0 +1,63 @@
+"""The LDS-01 as it appears on /scan: 360 beams from angle 0, counter-clockwise, with range noise and no-returns."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tb_stage_sim.config import LidarConfig
+from tb_stage_sim.raycast import cast_rays
+from tb_stage_sim.world import World
+
+
+class Lidar:
+    def __init__(self, config: LidarConfig):
+        self.config = config
+        self.angles = config.angle_min + config.angle_increment * np.arange(config.beams)
+        self._cos = np.cos(self.angles)
+        self._sin = np.sin(self.angles)
+        self._dirx = np.empty(config.beams)
+        self._diry = np.empty(config.beams)
+        self._true = np.empty(config.beams)
+        self.no_return_value = math.inf if config.no_return == "inf" else 0.0
+
+    def origin(self, x: float, y: float, th: float) -> tuple[float, float]:
+        c, s = math.cos(th), math.sin(th)
+        return (
+            x + c * self.config.mount_x - s * self.config.mount_y,
+            y + s * self.config.mount_x + c * self.config.mount_y,
+        )
+
+    def true_ranges(self, x: float, y: float, th: float, world: World) -> np.ndarray:
+        """Exact distances from base_scan along each beam (inf beyond range_max); a view reused by the next call."""
+        ox, oy = self.origin(x, y, th)
+        c, s = math.cos(th), math.sin(th)
+        np.multiply(self._cos, c, out=self._dirx)
+        self._dirx -= s * self._sin
+        np.multiply(self._cos, s, out=self._diry)
+        self._diry += c * self._sin
+        cast_rays(
+            ox,
+            oy,
+            th + self.config.angle_min,
+            self.config.angle_increment,
+            self._dirx,
+            self._diry,
+            self.config.range_max,
+            world.segments,
+            world.circles,
+            self._true,
+        )
+        return self._true
+
+    def measure(self, x: float, y: float, th: float, world: World, rng: np.random.Generator) -> np.ndarray:
+        """One scan as float32 ranges; with noise on, each call draws exactly one normal per beam."""
+        cfg = self.config
+        ranges = self.true_ranges(x, y, th, world)
+        hit = np.isfinite(ranges)
+        measured = np.where(hit, ranges, 0.0)
+        if cfg.noise_std > 0 or cfg.noise_rel > 0:
+            measured += rng.standard_normal(cfg.beams) * (cfg.noise_std + cfg.noise_rel * measured)
+        valid = hit & (measured >= cfg.range_min) & (measured <= cfg.range_max)
+        return np.where(valid, measured, self.no_return_value).astype(np.float32)

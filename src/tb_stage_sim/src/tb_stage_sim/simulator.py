@@ -1,0 +1,134 @@
+"""The simulator: one robot in one world, stepped one control period at a time, on integer-nanosecond sim time."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tb_stage_sim.collision import advance, disc_clearance
+from tb_stage_sim.config import SimConfig
+from tb_stage_sim.errors import WorldError
+from tb_stage_sim.kinematics import check_command, integrate_arc, wrap_angle
+from tb_stage_sim.lidar import Lidar
+from tb_stage_sim.world import World
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    x: float
+    y: float
+    yaw: float
+
+
+@dataclass(frozen=True)
+class StepResult:
+    time_ns: int
+    collided: bool
+    contact: tuple[float, float] | None
+    command_problem: str  # empty when the command was used as given
+
+
+def compose(a: Pose2D, b: Pose2D) -> Pose2D:
+    """a * b: pose b expressed in frame a, brought to a's parent frame."""
+    c, s = math.cos(a.yaw), math.sin(a.yaw)
+    return Pose2D(a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrap_angle(a.yaw + b.yaw))
+
+
+def inverse(a: Pose2D) -> Pose2D:
+    c, s = math.cos(a.yaw), math.sin(a.yaw)
+    return Pose2D(-c * a.x - s * a.y, s * a.x - c * a.y, wrap_angle(-a.yaw))
+
+
+class Simulator:
+    """Ground truth lives in the world frame; odometry in an `odom` frame anchored at the spawn pose."""
+
+    def __init__(self, world: World, config: SimConfig | None = None, seed: int = 0, start_time_ns: int = 0):
+        self.world = world
+        self.config = config or SimConfig()
+        self.lidar = Lidar(self.config.lidar)
+        self.rng = np.random.default_rng(seed)
+        self.period_ns = round(self.config.control_period * 1e9)
+        self.time_ns = start_time_ns
+        self.spawn = Pose2D(*world.spawn)
+        self.goal: tuple[float, float] | None = None
+        self.reset()
+
+    # --- state -------------------------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return self.time_ns * 1e-9
+
+    @property
+    def pose(self) -> Pose2D:
+        return Pose2D(self._x, self._y, self._th)
+
+    @property
+    def odom_pose(self) -> Pose2D:
+        return Pose2D(self._ox, self._oy, self._oth)
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """The executed (v, w) over the last period, as the wheel encoders would report it."""
+        return self._v, self._w
+
+    def reset(self) -> None:
+        """Robot back to its spawn pose, stopped, odometry zeroed; sim time keeps running (never rewinds)."""
+        self.teleport(self.spawn)
+        self._ox = self._oy = self._oth = 0.0
+
+    def teleport(self, pose: Pose2D) -> None:
+        """Move the robot; odometry jumps with it, as if the robot had driven there without slip."""
+        values = (pose.x, pose.y, pose.yaw)
+        if not all(math.isfinite(v) for v in values):
+            raise WorldError(f"teleport: pose must be finite, got {values}")
+        if not self.world.is_free(pose.x, pose.y, self.config.robot_radius):
+            raise WorldError(
+                f"teleport: ({pose.x:.3f}, {pose.y:.3f}) is not free for the {self.config.robot_radius} m robot disc "
+                f"in world '{self.world.name}'"
+            )
+        self._x, self._y, self._th = pose.x, pose.y, wrap_angle(pose.yaw)
+        rel = compose(inverse(self.spawn), self.pose)
+        self._ox, self._oy, self._oth = rel.x, rel.y, rel.yaw
+        self._v = self._w = 0.0
+
+    # --- stepping ----------------------------------------------------------------------------------------------
+    def step(self, v: float, w: float) -> StepResult:
+        """Drive (v, w) for one control period with collision checks at every substep."""
+        cfg = self.config
+        cmd = check_command(v, w, cfg.max_linear, cfg.max_angular)
+        dt = cfg.control_period
+        x, y, th, driven, collided, cx, cy = advance(
+            self._x,
+            self._y,
+            self._th,
+            cmd.linear,
+            cmd.angular,
+            dt,
+            cfg.substeps,
+            cfg.robot_radius,
+            self.world.segments,
+            self.world.circles,
+        )
+        self._x, self._y, self._th = x, y, th
+        self._update_odometry(cmd.linear, cmd.angular, driven)
+        self.time_ns += self.period_ns
+        return StepResult(self.time_ns, collided, (cx, cy) if collided else None, cmd.problem)
+
+    def _update_odometry(self, v: float, w: float, driven: float) -> None:
+        noise = self.config.odom_noise
+        if noise.linear > 0 or noise.angular > 0:
+            slip_v, slip_w = self.rng.standard_normal(2)
+            v *= 1.0 + noise.linear * slip_v
+            w *= 1.0 + noise.angular * slip_w
+        dt = self.config.control_period
+        self._ox, self._oy, self._oth = integrate_arc(self._ox, self._oy, self._oth, v, w, driven)
+        self._v, self._w = v * driven / dt, w * driven / dt
+
+    def scan(self) -> np.ndarray:
+        return self.lidar.measure(self._x, self._y, self._th, self.world, self.rng)
+
+    def clearance(self) -> float:
+        """Gap between the robot disc and the closest geometry (m)."""
+        return disc_clearance(self._x, self._y, self.config.robot_radius, self.world.segments, self.world.circles)[0]

@@ -1,0 +1,73 @@
+import math
+
+import pytest
+from conftest import make_world
+
+from tb_stage_sim.kinematics import check_command, integrate_arc, wrap_angle
+from tb_stage_sim.simulator import Pose2D, Simulator
+
+
+def closed_form_arc(v, w, t):
+    """Start at the origin facing +x: centre of rotation at (0, v/w)."""
+    r = v / w
+    return r * math.sin(w * t), r * (1 - math.cos(w * t)), wrap_angle(w * t)
+
+
+@pytest.mark.parametrize("v,w,t", [(0.15, 1.5, 0.2), (0.15, -0.75, 3.0), (0.22, 2.84, 1.1), (0.1, 1e-3, 2.0)])
+def test_arc_matches_closed_form(v, w, t):
+    x, y, th = integrate_arc(0.0, 0.0, 0.0, v, w, t)
+    ex, ey, eth = closed_form_arc(v, w, t)
+    assert x == pytest.approx(ex, abs=1e-12)
+    assert y == pytest.approx(ey, abs=1e-12)
+    assert th == pytest.approx(eth, abs=1e-12)
+
+
+def test_straight_and_in_place():
+    assert integrate_arc(1.0, 2.0, math.pi / 2, 0.2, 0.0, 1.0) == pytest.approx((1.0, 2.2, math.pi / 2), abs=1e-15)
+    x, y, th = integrate_arc(1.0, 2.0, 0.0, 0.0, 1.0, 0.5)
+    assert (x, y) == (1.0, 2.0) and th == pytest.approx(0.5)
+
+
+def test_tiny_angular_velocity_is_continuous():
+    straight = integrate_arc(0.0, 0.0, 0.3, 0.2, 0.0, 1.0)
+    nearly = integrate_arc(0.0, 0.0, 0.3, 0.2, 1e-9, 1.0)
+    assert nearly == pytest.approx(straight, abs=1e-8)
+
+
+def test_splitting_an_arc_changes_nothing():
+    one = integrate_arc(0.0, 0.0, 0.0, 0.15, 1.5, 2.0)
+    pose = (0.0, 0.0, 0.0)
+    for _ in range(100):
+        pose = integrate_arc(*pose, 0.15, 1.5, 0.02)
+    assert pose == pytest.approx(one, abs=1e-12)
+
+
+def test_simulator_follows_the_arc_over_many_periods():
+    world = make_world()
+    sim = Simulator(world)
+    for _ in range(25):  # 5 s at 0.2 s per period
+        result = sim.step(0.15, 0.75)
+        assert not result.collided
+    ex, ey, eth = closed_form_arc(0.15, 0.75, 5.0)
+    assert (sim.pose.x, sim.pose.y, sim.pose.yaw) == pytest.approx((ex, ey, eth), abs=1e-12)
+    assert sim.time_ns == 25 * 200_000_000
+
+
+def test_odometry_equals_truth_without_noise():
+    world = make_world(spawn=[0.5, -0.5, 1.0])
+    sim = Simulator(world)
+    for _ in range(30):
+        sim.step(0.2, -0.5)
+    # odom is anchored at the spawn pose
+    from tb_stage_sim.simulator import compose
+
+    back = compose(Pose2D(0.5, -0.5, 1.0), sim.odom_pose)
+    assert (back.x, back.y, back.yaw) == pytest.approx((sim.pose.x, sim.pose.y, sim.pose.yaw), abs=1e-12)
+
+
+def test_check_command():
+    assert check_command(0.1, -0.5, 0.22, 2.84).problem == ""
+    nan = check_command(float("nan"), 0.0, 0.22, 2.84)
+    assert (nan.linear, nan.angular) == (0.0, 0.0) and "non-finite" in nan.problem
+    big = check_command(1.0, -9.0, 0.22, 2.84)
+    assert (big.linear, big.angular) == (0.22, -2.84) and "clamped" in big.problem

@@ -1,0 +1,71 @@
+import math
+
+import numpy as np
+import pytest
+from conftest import make_world, noiseless
+
+from tb_stage_sim.config import LidarConfig, OdometryNoiseConfig, SimConfig
+from tb_stage_sim.simulator import Pose2D, Simulator
+
+
+def test_scan_from_arena_centre(arena):
+    sim = Simulator(arena, noiseless())
+    r = sim.scan()
+    assert r.dtype == np.float32 and r.shape == (360,)
+    # base_scan sits 0.032 m behind the centre: beam 0 (forward) sees the wall at 2.032 m, beam 180 at 1.968 m.
+    assert r[0] == pytest.approx(2.032, abs=1e-6)
+    assert r[180] == pytest.approx(1.968, abs=1e-6)
+    assert r[90] == pytest.approx(2.0, abs=1e-6)  # counter-clockwise: beam 90 looks left (+y)
+
+
+@pytest.mark.parametrize("no_return,value", [("inf", math.inf), ("zero", 0.0)])
+def test_no_return_value(no_return, value):
+    world = make_world(walls=[[1.0, -0.05, 1.0, 0.05]])
+    sim = Simulator(world, noiseless(no_return=no_return))
+    r = sim.scan()
+    assert r[0] == pytest.approx(1.032, abs=1e-6)
+    assert r[180] == value
+
+
+def test_closer_than_range_min_is_no_return():
+    world = make_world(walls=[[-0.2, -1.0, -0.2, 1.0]])  # 0.168 m behind base_scan
+    sim = Simulator(world, noiseless(range_min=0.2))
+    assert math.isinf(sim.scan()[180])
+
+
+def test_range_noise_statistics(arena):
+    sigma = 0.02
+    sim = Simulator(arena, noiseless(noise_std=sigma), seed=3)
+    errors = np.stack([sim.scan()[90] - 2.0 for _ in range(4000)])
+    assert abs(errors.mean()) < 4 * sigma / math.sqrt(len(errors))
+    assert errors.std() == pytest.approx(sigma, rel=0.05)
+
+
+def test_same_seed_same_bits_different_seed_differs(maze):
+    config = SimConfig(
+        lidar=LidarConfig(noise_std=0.015, noise_rel=0.01), odom_noise=OdometryNoiseConfig(linear=0.05, angular=0.05)
+    )
+
+    def run(seed):
+        sim = Simulator(maze, config, seed=seed)
+        out = []
+        for i in range(100):
+            sim.step(0.15, 1.5 * math.sin(i / 7))
+            out.append((sim.scan().copy(), sim.pose, sim.odom_pose))
+        return out
+
+    a, b, c = run(7), run(7), run(8)
+    for (sa, pa, oa), (sb, pb, ob) in zip(a, b, strict=False):
+        assert np.array_equal(sa, sb) and pa == pb and oa == ob
+    assert not all(np.array_equal(sa, sc) for (sa, _, _), (sc, _, _) in zip(a, c, strict=False))
+
+
+def test_odometry_noise_drifts_from_truth(arena):
+    config = SimConfig(odom_noise=OdometryNoiseConfig(linear=0.05, angular=0.05))
+    sim = Simulator(arena, config, seed=1)
+    for i in range(300):
+        sim.step(0.15, 0.8 if (i // 40) % 2 else -0.8)
+    drift = math.hypot(sim.pose.x - sim.odom_pose.x, sim.pose.y - sim.odom_pose.y)
+    assert drift > 0.01
+    sim.reset()
+    assert sim.odom_pose == Pose2D(0.0, 0.0, 0.0)
