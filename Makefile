@@ -4,7 +4,6 @@ SHELL := /bin/bash
 ROOT := $(abspath .)
 ENV := source $(ROOT)/tools/env.sh
 OUT ?= $(ROOT)/out
-CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(ROOT)/.venv/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 
 .PHONY: setup build demo test test-core test-ros lint bench clean
 
@@ -12,7 +11,7 @@ setup:
 	@bash tools/setup.sh
 
 build: setup
-	@$(ENV) && catkin_make $(CATKIN_ARGS) > build.log 2>&1 || { tail -40 build.log; exit 1; }
+	@bash tools/build.sh > build.log 2>&1 || { tail -40 build.log; exit 1; }
 	@echo "build: ok (log in build.log)"
 
 demo: build
@@ -26,7 +25,7 @@ lint:
 	@$(ENV) && ruff check src tests && ruff format --check src tests
 
 test-ros:
-	@$(ENV) && rm -rf build/test_results && catkin_make run_tests $(CATKIN_ARGS) -j1 > test-ros.log 2>&1 || { tail -60 test-ros.log; exit 1; }
+	@rm -rf build/test_results && bash tools/build.sh run_tests -j1 > test-ros.log 2>&1 || { tail -60 test-ros.log; exit 1; }
 	@$(ENV) && catkin_test_results build/test_results --verbose || { grep -E 'FAIL|ERROR|Traceback' -A5 test-ros.log | head -80; exit 1; }
 
 test-core:
