@@ -2,7 +2,7 @@
 # catkin_make in Release. On a fresh tree the first configure runs before devel/ exists, so catkin caches an
 # environment without the devel space on PYTHONPATH, and every test it runs then misses the generated messages:
 # configure once more with the devel space sourced.
-set -euo pipefail
+set -eo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 args=(-DCMAKE_BUILD_TYPE=Release "-DPYTHON_EXECUTABLE=$root/.venv/bin/python3" -DCATKIN_ENABLE_TESTING=ON "$@")
