@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Realtime mode: a single /cmd_vel drives the robot until the 0.5 s (sim) timeout stops it; /clock is monotonic."""
 
+import itertools
 import math
 import threading
 import unittest
@@ -33,7 +34,7 @@ class TestRealtime(unittest.TestCase):
         with c.cond:
             clock = list(c.clock)
         self.assertGreater(len(clock), 100)
-        self.assertTrue(all(b >= a for a, b in zip(clock, clock[1:], strict=False)), "/clock went backwards")
+        self.assertTrue(all(b >= a for a, b in itertools.pairwise(clock)), "/clock went backwards")
 
 
 if __name__ == "__main__":
