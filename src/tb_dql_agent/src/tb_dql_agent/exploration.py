@@ -1,0 +1,108 @@
+"""ε-greedy exploration schedules (paper §2.2-2.4, §3.3) behind one interface, and the circling-in-place counter."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+from tb_dql_agent.actions import LEFT, RIGHT
+
+
+class ViolationCounter:
+    """Counts a violation at each step at which the last `window` actions were all left or all right turns."""
+
+    def __init__(self, window: int = 7):
+        self.window = window
+        self.streak = 0
+        self.side = 0  # +1 left, -1 right, 0 neither
+
+    def reset(self) -> None:
+        self.streak, self.side = 0, 0
+
+    def step(self, action: int) -> bool:
+        side = 1 if action in LEFT else -1 if action in RIGHT else 0
+        self.streak = self.streak + 1 if side != 0 and side == self.side else (1 if side != 0 else 0)
+        self.side = side
+        return self.streak >= self.window
+
+
+@dataclass(frozen=True)
+class EpisodeSummary:
+    """What an exploration method may look at when an episode ends."""
+
+    goal_rate: float
+    goal_rate_trend: float
+    violations: int
+
+
+class Exploration(Protocol):
+    epsilon: float
+
+    def shape_reward(self, reward: float, violated: bool) -> float: ...
+
+    def end_episode(self, summary: EpisodeSummary) -> str: ...
+
+    def state_dict(self) -> dict: ...
+
+    def load_state_dict(self, state: dict) -> None: ...
+
+
+class StaticDecay:
+    """Traditional DQL: ε ← max(ε_min, decay · ε) after every episode."""
+
+    name = "static"
+
+    def __init__(self, epsilon: float = 1.0, epsilon_min: float = 0.05, decay: float = 0.99):
+        self.epsilon, self.epsilon_min, self.decay = epsilon, epsilon_min, decay
+
+    def shape_reward(self, reward: float, violated: bool) -> float:
+        return reward
+
+    def end_episode(self, summary: EpisodeSummary) -> str:
+        self.epsilon = max(self.epsilon_min, self.epsilon * self.decay)
+        return "decay"
+
+    def state_dict(self) -> dict:
+        return {"epsilon": self.epsilon}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.epsilon = float(state["epsilon"])
+
+
+class ScenarioBased(StaticDecay):
+    """Scenario-Based DRL (eq. 4): static decay, and r̃ = α·r − Δ on every step whose action is not permitted."""
+
+    name = "scenario"
+
+    def __init__(self, alpha: float = 1.0, penalty: float = 4.5, **kwargs: float):
+        super().__init__(**kwargs)
+        self.alpha, self.penalty = alpha, penalty
+
+    def shape_reward(self, reward: float, violated: bool) -> float:
+        return self.alpha * reward - self.penalty if violated else reward
+
+
+class DynamicEpsilon(StaticDecay):
+    """Dynamic Epsilon Adjustment, §3.3 and Fig. 3(a), applied at the end of each episode."""
+
+    name = "dynamic"
+
+    def __init__(self, goal_rate_threshold: float = 0.5, max_violations: int = 10, rate: float = 0.01, **kwargs: float):
+        super().__init__(**kwargs)
+        self.goal_rate_threshold, self.max_violations, self.rate = goal_rate_threshold, max_violations, rate
+
+    def end_episode(self, summary: EpisodeSummary) -> str:
+        if summary.goal_rate <= self.goal_rate_threshold:
+            decision = "decay"
+        elif summary.goal_rate_trend < 0 and summary.violations <= self.max_violations:
+            decision = "decay"
+        elif summary.violations > self.max_violations:
+            decision = "raise"
+        else:
+            decision = "keep"
+        if decision == "decay":
+            self.epsilon *= 1.0 - self.rate
+        elif decision == "raise":
+            self.epsilon = 1.0 if self.epsilon >= 1.0 else self.epsilon * (1.0 + self.rate)
+        self.epsilon = max(self.epsilon_min, self.epsilon)
+        return decision

@@ -1,0 +1,50 @@
+"""Scan sanitising and the 364-value state of paper §3.1."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class ScanError(ValueError):
+    """A scan that cannot be turned into a state (wrong beam count)."""
+
+
+def sanitize_ranges(ranges: np.ndarray, range_max: float, beams: int, source: str = "/scan") -> np.ndarray:
+    """No return (0.0, inf, NaN) and anything beyond range_max become range_max, as the LDS-01 sees nothing there."""
+    r = np.asarray(ranges, dtype=np.float32)
+    if r.shape != (beams,):
+        raise ScanError(f"{source}: expected {beams} ranges, got {r.shape[0] if r.ndim == 1 else r.shape}")
+    bad = ~np.isfinite(r) | (r <= 0.0) | (r > range_max)
+    return np.where(bad, np.float32(range_max), r)
+
+
+def heading_to(x: float, y: float, yaw: float, tx: float, ty: float) -> float:
+    """Paper §3.1: 0 when facing the point, ±π facing away; angle to turn counter-clockwise (REP 103) to face it."""
+    a = math.atan2(ty - y, tx - x) - yaw
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def build_state(
+    ranges: np.ndarray,
+    beam_angles: np.ndarray,
+    pose: tuple[float, float, float],
+    goal: tuple[float, float],
+    range_max: float,
+    out: np.ndarray,
+) -> np.ndarray:
+    """Fill `out` (364 float32) with: ranges / range_max, heading to goal / π, distance to goal / range_max,
+    closest obstacle distance / range_max, heading to closest obstacle / π. Scaling keeps every input in about
+    [-1, 1]; the same function builds the state for every way of training and on the robot."""
+    n = ranges.shape[0]
+    x, y, yaw = pose
+    k = int(np.argmin(ranges))
+    obstacle_heading = (float(beam_angles[k]) + math.pi) % (2.0 * math.pi) - math.pi
+    out[:n] = ranges
+    out[:n] *= 1.0 / range_max
+    out[n] = heading_to(x, y, yaw, *goal) / math.pi
+    out[n + 1] = math.hypot(goal[0] - x, goal[1] - y) / range_max
+    out[n + 2] = float(ranges[k]) / range_max
+    out[n + 3] = obstacle_heading / math.pi
+    return out
