@@ -48,7 +48,9 @@ class ReplayBuffer:
         self.filled = min(self.filled + 1, self.capacity)
         return slot
 
-    def add(self, obs: np.ndarray, action: int, reward: float, next_obs: np.ndarray, done: bool, continues: bool) -> None:
+    def add(
+        self, obs: np.ndarray, action: int, reward: float, next_obs: np.ndarray, done: bool, continues: bool
+    ) -> None:
         """`continues`: obs is the next_obs of the previous add (same episode), so its slot is reused."""
         slot = self._last_next if continues and self._last_next >= 0 else self._claim(obs)
         nxt = self._claim(next_obs)
@@ -90,7 +92,8 @@ class ReplayBuffer:
         write, filled, count, last_next, capacity, obs_dim = (int(v) for v in state["meta"])
         if (capacity, obs_dim) != (self.capacity, self.obs_dim):
             raise ValueError(
-                f"replay: checkpoint holds capacity {capacity} x {obs_dim}, config asks {self.capacity} x {self.obs_dim}"
+                f"replay: checkpoint holds capacity {capacity} x {obs_dim}, "
+                f"config asks {self.capacity} x {self.obs_dim}"
             )
         for key in ("obs", "action", "reward", "done", "next_slot", "valid"):
             getattr(self, key)[:filled] = np.asarray(state[key])

@@ -1,0 +1,15 @@
+cmake_minimum_required(VERSION 3.10)
+project(tb_dql_agent)
+
+find_package(catkin REQUIRED COMPONENTS rospy tb_msgs tb_stage_sim)
+catkin_python_setup()
+catkin_package(CATKIN_DEPENDS rospy tb_msgs tb_stage_sim)
+
+catkin_install_python(PROGRAMS nodes/dql_agent_node nodes/train
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/ros_matches_in_process.test)
+endif()

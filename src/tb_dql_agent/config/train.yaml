@@ -1,0 +1,39 @@
+# Training configuration (paper Table 1 and ROBOTIS stage 1); every field is in tb_dql_agent/config.py.
+task:
+  collision_distance: 0.13   # m, closest scan range that ends the episode (ROBOTIS)
+  goal_tolerance: 0.2        # m
+  max_steps: 500             # steps per episode (Table 1)
+  reward_goal: 200.0
+  reward_collision: -200.0
+  goal_min_separation: 1.0   # m from the previous goal
+  goal_min_robot_distance: 0.5
+learner:
+  replay_capacity: 1000000   # Table 1
+  replay_dtype: float32
+  target_update: 2000        # optimizer steps between hard syncs (Table 1)
+  gamma: 0.99
+  learning_rate: 2.525e-4
+  batch_size: 64
+  learning_starts: 64
+  optimizer: rmsprop         # rmsprop + mse as ROBOTIS; or adam + huber
+  loss: mse
+  double_dqn: false
+  dueling: false
+exploration:
+  method: dynamic            # static | scenario | dynamic
+  epsilon_start: 1.0
+  epsilon_min: 0.05
+  decay: 0.99
+  violation_window: 7
+  scenario_penalty: 4.5
+  scenario_alpha: 1.0
+  dynamic_goal_rate: 0.5
+  dynamic_max_violations: 10
+  dynamic_rate: 0.01
+run:
+  episodes: 818
+  seed: 0
+  world: arena_4x4
+  checkpoint_every: 50
+  save_replay: false
+  torch_threads: 1

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>tb_dql_agent</name>
+  <version>0.1.0</version>
+  <description>Deep Q-Learning agent for TurtleBot3 navigation with static, scenario-based and dynamic epsilon.</description>
+  <maintainer email="dev@tb-dql.invalid">tb_dql developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>tb_msgs</depend>
+  <depend>tb_stage_sim</depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,77 @@
+"""The DQN learner: online and target Q-networks, ε-greedy action choice, one TD update per call."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+
+from tb_dql_agent.config import LearnerConfig
+from tb_dql_agent.network import QNetwork
+
+
+class DQNAgent:
+    def __init__(self, config: LearnerConfig, obs_dim: int, n_actions: int, seed: int = 0):
+        self.config, self.n_actions = config, n_actions
+        torch.manual_seed(seed)
+        self.q = QNetwork(obs_dim, n_actions, config.hidden, config.dropout, config.dueling)
+        self.target = QNetwork(obs_dim, n_actions, config.hidden, config.dropout, config.dueling)
+        self.target.load_state_dict(self.q.state_dict())
+        self.target.eval()
+        if config.optimizer == "rmsprop":  # ROBOTIS's Keras RMSprop(rho=0.9, epsilon=1e-6)
+            self.optimizer = torch.optim.RMSprop(self.q.parameters(), lr=config.learning_rate, alpha=0.9, eps=1e-6)
+        else:
+            self.optimizer = torch.optim.Adam(self.q.parameters(), lr=config.learning_rate)
+        self.loss_fn = nn.MSELoss() if config.loss == "mse" else nn.SmoothL1Loss()
+        self.updates = 0
+        self._obs = torch.zeros(1, obs_dim)
+
+    @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> int:
+        self.q.eval()  # acting never uses dropout
+        self._obs[0] = torch.from_numpy(obs)
+        return int(self.q(self._obs).argmax(dim=1).item())
+
+    def act(self, obs: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
+        if rng.random() < epsilon:
+            return int(rng.integers(self.n_actions))
+        return self.greedy(obs)
+
+    def update(
+        self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
+    ) -> float:
+        obs_t, next_t = torch.from_numpy(obs), torch.from_numpy(next_obs)
+        act_t = torch.from_numpy(action)
+        rew_t, done_t = torch.from_numpy(reward), torch.from_numpy(done)
+        with torch.no_grad():  # targets in eval mode, as the actions were chosen
+            if self.config.double_dqn:
+                self.q.eval()
+                best = self.q(next_t).argmax(dim=1, keepdim=True)
+                next_q = self.target(next_t).gather(1, best).squeeze(1)
+            else:
+                next_q = self.target(next_t).max(dim=1).values
+            target = rew_t + self.config.gamma * (1.0 - done_t) * next_q
+        self.q.train()
+        q = self.q(obs_t).gather(1, act_t.unsqueeze(1)).squeeze(1)
+        loss = self.loss_fn(q, target)
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.optimizer.step()
+        self.updates += 1
+        if self.updates % self.config.target_update == 0:
+            self.target.load_state_dict(self.q.state_dict())
+        return float(loss.detach())
+
+    def state_dict(self) -> dict:
+        return {
+            "q": self.q.state_dict(),
+            "target": self.target.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.q.load_state_dict(state["q"])
+        self.target.load_state_dict(state["target"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.updates = int(state["updates"])

@@ -1,0 +1,126 @@
+"""All hyper-parameters in one typed config; defaults are the paper's Table 1 and ROBOTIS's stage-1 task."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from tb_stage_sim.config import from_dict
+from tb_stage_sim.errors import ConfigError
+
+METHODS = ("static", "scenario", "dynamic")
+
+
+def _check(check, what: str) -> dict:
+    return {"check": check, "what": what}
+
+
+def _positive(x: float) -> bool:
+    return x > 0
+
+
+def _unit(x: float) -> bool:
+    return 0.0 <= x <= 1.0
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    collision_distance: float = field(default=0.13, metadata=_check(_positive, "> 0 (m)"))
+    goal_tolerance: float = field(default=0.2, metadata=_check(_positive, "> 0 (m)"))
+    max_steps: int = field(default=500, metadata=_check(_positive, "a positive integer"))
+    reward_goal: float = 200.0
+    reward_collision: float = -200.0
+    goal_min_separation: float = field(default=1.0, metadata=_check(lambda x: x >= 0, ">= 0 (m)"))
+    goal_min_robot_distance: float = field(default=0.5, metadata=_check(lambda x: x >= 0, ">= 0 (m)"))
+    beams: int = field(default=360, metadata=_check(_positive, "a positive integer"))
+    range_max: float = field(default=3.5, metadata=_check(_positive, "> 0 (m)"))
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    replay_capacity: int = field(default=1_000_000, metadata=_check(lambda x: x >= 2, ">= 2"))
+    replay_dtype: str = field(default="float32", metadata=_check(lambda s: s in ("float32", "float16"), "float32|16"))
+    target_update: int = field(default=2000, metadata=_check(_positive, "a positive integer (optimizer steps)"))
+    gamma: float = field(default=0.99, metadata=_check(_unit, "in [0, 1]"))
+    learning_rate: float = field(default=2.525e-4, metadata=_check(_positive, "> 0"))
+    batch_size: int = field(default=64, metadata=_check(_positive, "a positive integer"))
+    learning_starts: int = field(default=64, metadata=_check(lambda x: x >= 1, ">= 1 (transitions)"))
+    optimizer: str = field(
+        default="rmsprop", metadata=_check(lambda s: s in ("rmsprop", "adam"), "'rmsprop' or 'adam'")
+    )
+    loss: str = field(default="mse", metadata=_check(lambda s: s in ("mse", "huber"), "'mse' or 'huber'"))
+    double_dqn: bool = False
+    dueling: bool = False
+    hidden: int = field(default=64, metadata=_check(_positive, "a positive integer"))
+    dropout: float = field(default=0.2, metadata=_check(lambda x: 0 <= x < 1, "in [0, 1)"))
+
+
+@dataclass(frozen=True)
+class ExplorationConfig:
+    method: str = field(default="dynamic", metadata=_check(lambda s: s in METHODS, f"one of {METHODS}"))
+    epsilon_start: float = field(default=1.0, metadata=_check(_unit, "in [0, 1]"))
+    epsilon_min: float = field(default=0.05, metadata=_check(_unit, "in [0, 1]"))
+    decay: float = field(default=0.99, metadata=_check(lambda x: 0 < x <= 1, "in (0, 1]"))
+    violation_window: int = field(default=7, metadata=_check(_positive, "a positive integer"))
+    scenario_penalty: float = 4.5
+    scenario_alpha: float = field(default=1.0, metadata=_check(lambda x: -1 <= x <= 1, "in [-1, 1]"))
+    dynamic_goal_rate: float = field(default=0.5, metadata=_check(_unit, "in [0, 1]"))
+    dynamic_max_violations: int = field(default=10, metadata=_check(lambda x: x >= 0, ">= 0"))
+    dynamic_rate: float = field(default=0.01, metadata=_check(lambda x: 0 < x < 1, "in (0, 1)"))
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    episodes: int = field(default=818, metadata=_check(_positive, "a positive integer"))
+    seed: int = 0
+    world: str = "arena_4x4"
+    checkpoint_every: int = field(default=50, metadata=_check(lambda x: x >= 0, ">= 0 (0: only at the end)"))
+    save_replay: bool = False
+    torch_threads: int = field(default=1, metadata=_check(_positive, "a positive integer"))
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    task: TaskConfig = field(default_factory=TaskConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    exploration: ExplorationConfig = field(default_factory=ExplorationConfig)
+    run: RunConfig = field(default_factory=RunConfig)
+
+    def __post_init__(self) -> None:
+        if self.learner.batch_size > self.learner.replay_capacity:
+            raise ConfigError(
+                f"learner.batch_size ({self.learner.batch_size}) exceeds learner.replay_capacity "
+                f"({self.learner.replay_capacity})"
+            )
+        if self.learner.learning_starts < self.learner.batch_size:
+            raise ConfigError(
+                f"learner.learning_starts ({self.learner.learning_starts}) must be >= learner.batch_size "
+                f"({self.learner.batch_size})"
+            )
+        if self.exploration.epsilon_min > self.exploration.epsilon_start:
+            raise ConfigError(
+                f"exploration.epsilon_min ({self.exploration.epsilon_min}) exceeds exploration.epsilon_start "
+                f"({self.exploration.epsilon_start})"
+            )
+
+
+def load_config(path: str | Path | None = None, overrides: dict | None = None) -> TrainConfig:
+    """The YAML file (if any), then `overrides` ({"run": {"seed": 3}}), over the defaults."""
+    data: dict = {}
+    source = "defaults"
+    if path is not None:
+        source = str(path)
+        try:
+            data = yaml.safe_load(Path(path).read_text()) or {}
+        except OSError as exc:
+            raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    for key, value in (overrides or {}).items():
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            data[key] = {**data[key], **value}
+        else:
+            data[key] = value
+    return from_dict(TrainConfig, data, source=source)

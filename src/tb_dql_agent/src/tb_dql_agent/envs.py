@@ -1,0 +1,68 @@
+"""Robots the training loop can drive. `SimEnv` steps the tb_stage_sim core in-process, exactly as the simulator
+node does in lockstep, so in-process and ROS training see the same numbers."""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol
+
+import numpy as np
+
+from tb_dql_agent.actions import command
+from tb_stage_sim.config import SimConfig
+from tb_stage_sim.simulator import Simulator
+from tb_stage_sim.world import World
+
+Pose = tuple[float, float, float]
+
+
+def yaw_through_quaternion(yaw: float) -> float:
+    """The yaw a subscriber recovers from the quaternion a node publishes (keeps both paths bit-identical)."""
+    z, w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+    return math.atan2(2.0 * w * z, 1.0 - 2.0 * z * z)
+
+
+class Env(Protocol):
+    beam_angles: np.ndarray
+
+    def reset(self) -> tuple[np.ndarray, Pose]: ...
+
+    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]: ...
+
+    def set_goal(self, goal: tuple[float, float]) -> None: ...
+
+    def state_dict(self) -> dict: ...
+
+    def load_state_dict(self, state: dict) -> None: ...
+
+
+class SimEnv:
+    def __init__(self, world: World, config: SimConfig | None = None, seed: int = 0):
+        self.sim = Simulator(
+            world, config, seed=seed, start_time_ns=round((config or SimConfig()).control_period * 1e9)
+        )
+        self.beam_angles = self.sim.lidar.angles
+        self.sim.scan()  # the node publishes a first observation at start-up
+
+    def _pose(self) -> Pose:
+        p = self.sim.odom_pose
+        return (p.x, p.y, yaw_through_quaternion(p.yaw))
+
+    def reset(self) -> tuple[np.ndarray, Pose]:
+        self.sim.reset()
+        self.sim.time_ns += self.sim.period_ns  # as the node does after a reset in lockstep
+        return self.sim.scan(), self._pose()
+
+    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]:
+        result = self.sim.step(*command(action))
+        return self.sim.scan(), self._pose(), result.collided
+
+    def set_goal(self, goal: tuple[float, float]) -> None:
+        self.sim.goal = goal
+
+    def state_dict(self) -> dict:
+        return {"rng": self.sim.rng.bit_generator.state, "time_ns": self.sim.time_ns}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.sim.rng.bit_generator.state = state["rng"]
+        self.sim.time_ns = int(state["time_ns"])

@@ -1,0 +1,163 @@
+"""The training loop's robot, seen through ROS topics: one action per scan, resetting by a pluggable strategy.
+
+This module imports rospy and is used by nodes only; the core modules never import it.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+import rospy
+from geometry_msgs.msg import Point, PoseStamped, Twist
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
+from std_srvs.srv import Empty
+
+from tb_dql_agent.actions import command
+from tb_dql_agent.observation import ScanError
+from tb_msgs.msg import Collision
+from tb_msgs.srv import SetGoal
+
+Pose = tuple[float, float, float]
+
+
+def yaw_of(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class RosEnv:
+    def __init__(
+        self,
+        beams: int,
+        reset: str = "service",
+        reset_service: str = "/stage_sim/reset",
+        collision_topic: str = "/stage_sim/collision",
+        set_goal_service: str = "/stage_sim/set_goal",
+        goal_frame: str = "odom",
+        step_timeout: float = 10.0,
+    ):
+        self.beams, self.step_timeout, self.goal_frame = beams, step_timeout, goal_frame
+        self.beam_angles = 2.0 * math.pi / beams * np.arange(beams)
+        self.cond = threading.Condition()
+        self.scan: LaserScan | None = None
+        self.odom: list[Odometry] = []
+        self.contacts: dict[int, bool] = {}
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1, tcp_nodelay=True)
+        self.goal_pub = rospy.Publisher("goal", PoseStamped, queue_size=1, latch=True)
+        rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=5, tcp_nodelay=True)
+        rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=50, tcp_nodelay=True)
+        self.use_contacts = bool(collision_topic)
+        if self.use_contacts:
+            rospy.Subscriber(collision_topic, Collision, self._on_contact, queue_size=50, tcp_nodelay=True)
+        if reset not in ("service", "none"):
+            raise ValueError(f"~reset: expected 'service' or 'none', got {reset!r}")
+        self.reset_mode = reset
+        self.reset_proxy = rospy.ServiceProxy(reset_service, Empty) if reset == "service" else None
+        self.reset_service = reset_service
+        self.set_goal_proxy = rospy.ServiceProxy(set_goal_service, SetGoal) if set_goal_service else None
+        self._last_stamp = rospy.Time(0)
+
+    # --- callbacks ---------------------------------------------------------------------------------------------
+    def _on_scan(self, msg: LaserScan) -> None:
+        if len(msg.ranges) != self.beams:
+            rospy.logerr_throttle(5.0, f"/scan: expected {self.beams} ranges, got {len(msg.ranges)}; message dropped")
+            return
+        with self.cond:
+            self.scan = msg
+            self.cond.notify_all()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        p = msg.pose.pose
+        if not all(math.isfinite(v) for v in (p.position.x, p.position.y, p.orientation.z, p.orientation.w)):
+            rospy.logwarn_throttle(5.0, "/odom: non-finite pose; message dropped")
+            return
+        with self.cond:
+            self.odom = [*self.odom[-20:], msg]
+            self.cond.notify_all()
+
+    def _on_contact(self, msg: Collision) -> None:
+        with self.cond:
+            self.contacts[msg.header.stamp.to_nsec()] = msg.collided
+            if len(self.contacts) > 100:
+                self.contacts.pop(next(iter(self.contacts)))
+            self.cond.notify_all()
+
+    # --- the Env interface -------------------------------------------------------------------------------------
+    def wait_ready(self, timeout: float = 60.0) -> None:
+        with self.cond:
+            if not self.cond.wait_for(lambda: self.scan is not None and self.odom, timeout):
+                raise RuntimeError(f"no /scan and /odom within {timeout:.0f} s: is the robot or simulator running?")
+        for _ in range(int(timeout / 0.05)):
+            if self.cmd_pub.get_num_connections() > 0:
+                break
+            threading.Event().wait(0.05)
+        if self.reset_proxy is not None:
+            self.reset_proxy.wait_for_service(timeout)
+
+    def _observation_after(self, stamp: rospy.Time) -> tuple[np.ndarray, Pose, bool]:
+        """The first scan newer than `stamp`, with the odometry (and contact state) of the same instant."""
+
+        def scan_ready() -> bool:
+            return self.scan is not None and self.scan.header.stamp > stamp
+
+        with self.cond:
+            if not self.cond.wait_for(scan_ready, self.step_timeout):
+                raise RuntimeError(f"no new /scan within {self.step_timeout} s")
+            scan = self.scan
+            t = scan.header.stamp
+
+            def paired() -> bool:
+                odom_ok = any(o.header.stamp >= t for o in self.odom)
+                return odom_ok and (not self.use_contacts or t.to_nsec() in self.contacts)
+
+            # In lockstep odom and contact carry the scan's stamp; on a robot odom runs faster than the scan.
+            self.cond.wait_for(paired, 1.0)
+            odom = next((o for o in self.odom if o.header.stamp >= t), self.odom[-1])
+            collided = self.contacts.get(t.to_nsec(), False)
+        self._last_stamp = t
+        p = odom.pose.pose
+        ranges = np.asarray(scan.ranges, dtype=np.float32)
+        if ranges.shape != (self.beams,):
+            raise ScanError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
+        return ranges, (p.position.x, p.position.y, yaw_of(p.orientation)), collided
+
+    def reset(self) -> tuple[np.ndarray, Pose]:
+        with self.cond:  # the observation must come after the reset, not be the latched one from before
+            stamp = max(self._last_stamp, self.scan.header.stamp)
+        if self.reset_proxy is not None:
+            self.reset_proxy()
+        else:
+            self.publish_cmd(0.0, 0.0)
+        ranges, pose, _ = self._observation_after(stamp)
+        return ranges, pose
+
+    def publish_cmd(self, v: float, w: float) -> None:
+        msg = Twist()
+        msg.linear.x, msg.angular.z = v, w
+        self.cmd_pub.publish(msg)
+
+    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]:
+        stamp = self._last_stamp
+        self.publish_cmd(*command(action))
+        return self._observation_after(stamp)
+
+    def set_goal(self, goal: tuple[float, float]) -> None:
+        msg = PoseStamped()
+        msg.header.stamp = self._last_stamp
+        msg.header.frame_id = self.goal_frame
+        msg.pose.position.x, msg.pose.position.y = goal
+        msg.pose.orientation.w = 1.0
+        self.goal_pub.publish(msg)
+        if self.set_goal_proxy is not None:
+            try:
+                self.set_goal_proxy(Point(goal[0], goal[1], 0.0))
+            except rospy.ServiceException as exc:
+                rospy.logwarn_throttle(30.0, f"set_goal service: {exc}")
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        pass

@@ -1,0 +1,95 @@
+"""In-process training and evaluation CLI: steps the tb_stage_sim core directly, with a progress bar."""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
+from tb_dql_agent.config import METHODS, TrainConfig, load_config
+from tb_dql_agent.envs import SimEnv
+from tb_dql_agent.task import WorldGoalSampler
+from tb_dql_agent.trainer import Trainer, train, write_metrics_csv
+from tb_stage_sim.config import SimConfig, from_dict
+from tb_stage_sim.errors import ConfigError, WorldError
+from tb_stage_sim.world import load_world
+
+DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "train.yaml"
+DEFAULT_SIM_CONFIG = Path(__file__).resolve().parents[3] / "tb_stage_sim" / "config" / "sim.yaml"
+
+
+def build(config: TrainConfig, sim_config: SimConfig, learn: bool = True) -> Trainer:
+    world = load_world(config.run.world, sim_config.robot_radius)
+    env = SimEnv(world, sim_config, seed=config.run.seed)
+    sampler = WorldGoalSampler(world, config.task.goal_min_separation, config.task.goal_min_robot_distance)
+    return Trainer(config, env, sampler, learn=learn)
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description="Train (or evaluate) the DQL agent in-process on the 2D simulator.")
+    p.add_argument("--config", default=str(DEFAULT_CONFIG), help="training config YAML")
+    p.add_argument("--sim-config", default=str(DEFAULT_SIM_CONFIG), help="simulator config YAML")
+    p.add_argument("--method", choices=METHODS, help="exploration method (overrides the config)")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--episodes", type=int)
+    p.add_argument("--world")
+    p.add_argument("--out", required=True, help="run directory: metrics.csv, checkpoint.pt")
+    p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
+    p.add_argument("--evaluate", metavar="CHECKPOINT", help="greedy policy from a checkpoint, no learning")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    run = {k: v for k, v in (("seed", args.seed), ("episodes", args.episodes), ("world", args.world)) if v is not None}
+    overrides = {"run": run, **({"exploration": {"method": args.method}} if args.method else {})}
+    try:
+        config = load_config(args.config, overrides)
+        import yaml
+
+        sim_config = from_dict(SimConfig, yaml.safe_load(Path(args.sim_config).read_text()), source=args.sim_config)
+        trainer = build(config, sim_config, learn=args.evaluate is None)
+        out = Path(args.out)
+        bar = tqdm(total=config.run.episodes, disable=args.quiet, unit="ep", dynamic_ncols=True)
+
+        def progress(m) -> None:
+            bar.update(1)
+            bar.set_postfix(goals=m.total_goals, eps=f"{m.epsilon:.3f}", viol=m.violations, rate=f"{m.goal_rate:.2f}")
+
+        if args.evaluate:
+            trainer.load_state_dict(load_checkpoint(args.evaluate), args.evaluate, resume=False)
+            out.mkdir(parents=True, exist_ok=True)
+            for _ in range(config.run.episodes):
+                progress(trainer.run_episode(epsilon=0.0))
+            write_metrics_csv(trainer.metrics, out / "eval.csv")
+        else:
+
+            def request_stop(signum, _frame) -> None:
+                trainer.stop_requested = True
+
+            signal.signal(signal.SIGINT, request_stop)
+            signal.signal(signal.SIGTERM, request_stop)
+            if args.resume and (out / "checkpoint.pt").exists():
+                bar.update(len(load_checkpoint(out / "checkpoint.pt")["metrics"]))
+            train(trainer, out, resume=args.resume, on_episode=progress)
+        bar.close()
+    except (ConfigError, WorldError, CheckpointError, OSError, ValueError) as exc:
+        print(f"train: {exc}", file=sys.stderr)
+        return 2
+    m = trainer.metrics
+    steps = sum(x.steps for x in m)
+    print(
+        f"episodes={len(m)} total_goals={m[-1].total_goals if m else 0} env_steps={steps} "
+        f"mean_violations={sum(x.violations for x in m) / max(len(m), 1):.2f} "
+        f"goal_rate={m[-1].goal_rate if m else 0:.3f} epsilon={trainer.exploration.epsilon:.4f}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

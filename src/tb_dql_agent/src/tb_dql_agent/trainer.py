@@ -1,0 +1,242 @@
+"""The training loop, readable top to bottom; the same loop drives the in-process simulator and the ROS graph."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from tb_dql_agent.actions import N_ACTIONS
+from tb_dql_agent.agent import DQNAgent
+from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from tb_dql_agent.config import ExplorationConfig, TrainConfig
+from tb_dql_agent.envs import Env
+from tb_dql_agent.exploration import (
+    DynamicEpsilon,
+    EpisodeSummary,
+    Exploration,
+    ScenarioBased,
+    StaticDecay,
+    ViolationCounter,
+)
+from tb_dql_agent.replay import ReplayBuffer
+from tb_dql_agent.task import GoalSampler, NavigationTask
+
+
+@dataclass(frozen=True)
+class EpisodeMetrics:
+    episode: int
+    steps: int
+    goals: int
+    collision: bool
+    timeout: bool
+    violations: int
+    epsilon: float  # the ε the episode was played with
+    goal_rate: float  # cumulative goals reached / goals assigned, after this episode
+    goal_rate_trend: float
+    decision: str  # what the exploration method did to ε after this episode
+    episode_return: float
+    loss: float
+    total_goals: int
+    env_steps: int
+    method: str
+    seed: int
+
+
+FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
+
+
+def make_exploration(cfg: ExplorationConfig) -> Exploration:
+    common = {"epsilon": cfg.epsilon_start, "epsilon_min": cfg.epsilon_min, "decay": cfg.decay}
+    if cfg.method == "static":
+        return StaticDecay(**common)
+    if cfg.method == "scenario":
+        return ScenarioBased(alpha=cfg.scenario_alpha, penalty=cfg.scenario_penalty, **common)
+    return DynamicEpsilon(
+        goal_rate_threshold=cfg.dynamic_goal_rate,
+        max_violations=cfg.dynamic_max_violations,
+        rate=cfg.dynamic_rate,
+        **common,
+    )
+
+
+class Trainer:
+    def __init__(self, config: TrainConfig, env: Env, goal_sampler: GoalSampler, learn: bool = True):
+        self.config, self.env, self.learn = config, env, learn
+        seed = config.run.seed
+        torch.set_num_threads(config.run.torch_threads)
+        torch.set_flush_denormal(True)  # RMSprop's running averages of tiny gradients go denormal and slow every op
+        self.rng = np.random.default_rng(seed)  # actions and goals
+        self.task = NavigationTask(config.task, env.beam_angles, goal_sampler)
+        self.agent = DQNAgent(config.learner, self.task.obs_dim, N_ACTIONS, seed=seed)
+        capacity = config.learner.replay_capacity if learn else 2
+        self.replay = ReplayBuffer(capacity, self.task.obs_dim, config.learner.replay_dtype, seed=seed + 1)
+        self.exploration = make_exploration(config.exploration)
+        self.violations = ViolationCounter(config.exploration.violation_window)
+        self.metrics: list[EpisodeMetrics] = []
+        self.total_goals = 0
+        self.goals_assigned = 0
+        self.env_steps = 0
+        self.stop_requested = False
+
+    @property
+    def episode(self) -> int:
+        return len(self.metrics)
+
+    def run_episode(self, epsilon: float | None = None) -> EpisodeMetrics | None:
+        """Play one episode (learning after every step); None if a stop was requested mid-episode."""
+        cfg = self.config
+        eps = self.exploration.epsilon if epsilon is None else epsilon
+        ranges, pose = self.env.reset()
+        obs = self.task.start_episode(ranges, pose, self.rng).copy()
+        self.env.set_goal(self.task.goal)
+        self.violations.reset()
+        goals = violations = steps = 0
+        assigned = 1
+        episode_return = 0.0
+        loss_sum, updates = torch.zeros(()), 0
+        continues = False
+        while True:
+            action = self.agent.act(obs, eps, self.rng)
+            ranges, pose, collided = self.env.step(action)
+            next_obs, outcome = self.task.step(action, ranges, pose, collided, self.rng)
+            next_obs = next_obs.copy()
+            violated = self.violations.step(action)
+            violations += violated
+            reward = self.exploration.shape_reward(outcome.reward, violated)
+            episode_return += reward
+            steps += 1
+            if outcome.goal_reached:
+                goals += 1
+                assigned += 1
+                self.env.set_goal(self.task.goal)
+            if self.learn:
+                # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
+                self.replay.add(obs, action, reward, next_obs, outcome.collision, continues)
+                continues = True
+                if len(self.replay) >= cfg.learner.learning_starts:
+                    loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
+                    updates += 1
+            obs = next_obs
+            if outcome.done:
+                break
+            if self.stop_requested:
+                return None
+        self.total_goals += goals
+        self.goals_assigned += assigned
+        self.env_steps += steps
+        goal_rate = self.total_goals / self.goals_assigned
+        previous_rate = self.metrics[-1].goal_rate if self.metrics else 0.0
+        summary = EpisodeSummary(goal_rate, goal_rate - previous_rate, violations)
+        decision = self.exploration.end_episode(summary) if epsilon is None else "eval"
+        m = EpisodeMetrics(
+            episode=self.episode + 1,
+            steps=steps,
+            goals=goals,
+            collision=outcome.collision,
+            timeout=outcome.timeout,
+            violations=violations,
+            epsilon=eps,
+            goal_rate=goal_rate,
+            goal_rate_trend=summary.goal_rate_trend,
+            decision=decision,
+            episode_return=episode_return,
+            loss=float(loss_sum) / updates if updates else math.nan,
+            total_goals=self.total_goals,
+            env_steps=self.env_steps,
+            method=cfg.exploration.method,
+            seed=cfg.run.seed,
+        )
+        self.metrics.append(m)
+        return m
+
+    # --- checkpoints ---------------------------------------------------------------------------------------------
+    def state_dict(self, with_replay: bool) -> dict:
+        state = {
+            "config": asdict(self.config),
+            "agent": self.agent.state_dict(),
+            "exploration": self.exploration.state_dict(),
+            "counters": [self.total_goals, self.goals_assigned, self.env_steps],
+            "metrics": [asdict(m) for m in self.metrics],
+            "rng": self.rng.bit_generator.state,
+            "replay_rng": self.replay.rng.bit_generator.state,
+            "torch_rng": torch.get_rng_state(),
+            "env": self.env.state_dict(),
+        }
+        if with_replay:
+            state["replay"] = {k: torch.from_numpy(np.asarray(v)) for k, v in self.replay.state_dict().items()}
+        return state
+
+    def load_state_dict(self, state: dict, source: str, resume: bool) -> None:
+        saved = state.get("config", {})
+        current = asdict(self.config)
+        for section in ("task", "learner") + (("exploration",) if resume else ()):
+            if saved.get(section) != current[section]:
+                diff = sorted(k for k in current[section] if saved.get(section, {}).get(k) != current[section][k])
+                raise CheckpointError(f"{source}: checkpoint was trained with different {section} settings: {diff}")
+        try:
+            self.agent.load_state_dict(state["agent"])
+            if not resume:
+                return
+            self.exploration.load_state_dict(state["exploration"])
+            self.total_goals, self.goals_assigned, self.env_steps = (int(v) for v in state["counters"])
+            self.metrics = [EpisodeMetrics(**m) for m in state["metrics"]]
+            self.rng.bit_generator.state = state["rng"]
+            self.replay.rng.bit_generator.state = state["replay_rng"]
+            torch.set_rng_state(state["torch_rng"])
+            self.env.load_state_dict(state["env"])
+            if "replay" in state:
+                self.replay.load_state_dict({k: v.numpy() for k, v in state["replay"].items()})
+        except (KeyError, RuntimeError, ValueError, TypeError) as exc:
+            raise CheckpointError(f"{source}: checkpoint does not fit this agent: {exc}") from None
+
+
+def write_metrics_csv(metrics: list[EpisodeMetrics], path: Path) -> None:
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        writer.writerows(asdict(m) for m in metrics)
+    tmp.replace(path)
+
+
+def train(
+    trainer: Trainer,
+    out_dir: Path,
+    resume: bool = False,
+    on_episode: Callable[[EpisodeMetrics], None] | None = None,
+) -> list[EpisodeMetrics]:
+    """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested."""
+    cfg = trainer.config.run
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt, csv_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv"
+    if resume and ckpt.exists():
+        trainer.load_state_dict(load_checkpoint(ckpt), str(ckpt), resume=True)
+    write_metrics_csv(trainer.metrics, csv_path)
+    started = time.monotonic()
+
+    def save() -> None:
+        save_checkpoint(trainer.state_dict(cfg.save_replay), ckpt)
+
+    while trainer.episode < cfg.episodes:
+        m = trainer.run_episode()
+        if m is None:  # stop requested: the unfinished episode is dropped, what it learned is kept
+            break
+        with open(csv_path, "a", newline="") as f:
+            csv.DictWriter(f, fieldnames=FIELDS).writerow(asdict(m))
+        if on_episode:
+            on_episode(m)
+        if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
+            save()
+        if trainer.stop_requested:
+            break
+    save()
+    trainer.wall_time = time.monotonic() - started
+    return trainer.metrics

@@ -1,0 +1,19 @@
+# One finished training or evaluation episode of the DQL agent.
+std_msgs/Header header
+uint32 episode
+uint32 steps
+uint32 goals              # goals reached in this episode
+bool collision
+bool timeout
+uint32 violations         # steps at which the last 7 actions all turned the same way
+float64 epsilon           # the exploration rate the episode was played with
+float64 goal_rate         # cumulative goals reached / goals assigned
+float64 goal_rate_trend   # this episode's goal rate minus the previous one
+string decision           # what the exploration method did to epsilon: decay, raise, keep, eval
+float64 episode_return
+float64 loss
+uint32 total_goals
+uint64 env_steps
+uint32 assisted_steps     # steps driven by another controller (DWA arbiter); 0 without one
+string method
+int64 seed
