@@ -96,8 +96,8 @@ class RosEnv:
         if self.reset_proxy is not None:
             self.reset_proxy.wait_for_service(timeout)
 
-    def _observation_after(self, stamp: rospy.Time) -> tuple[np.ndarray, Pose, bool]:
-        """The first scan newer than `stamp`, with the odometry (and contact state) of the same instant."""
+    def _observation_after(self, stamp: rospy.Time, after_step: bool = True) -> tuple[np.ndarray, Pose, bool]:
+        """The first scan newer than `stamp`, with the odometry (and, after a step, contact state) of that instant."""
 
         def scan_ready() -> bool:
             return self.scan is not None and self.scan.header.stamp > stamp
@@ -110,7 +110,7 @@ class RosEnv:
 
             def paired() -> bool:
                 odom_ok = any(o.header.stamp >= t for o in self.odom)
-                return odom_ok and (not self.use_contacts or t.to_nsec() in self.contacts)
+                return odom_ok and (not (self.use_contacts and after_step) or t.to_nsec() in self.contacts)
 
             # In lockstep odom and contact carry the scan's stamp; on a robot odom runs faster than the scan.
             self.cond.wait_for(paired, 1.0)
@@ -130,7 +130,7 @@ class RosEnv:
             self.reset_proxy()
         else:
             self.publish_cmd(0.0, 0.0)
-        ranges, pose, _ = self._observation_after(stamp)
+        ranges, pose, _ = self._observation_after(stamp, after_step=False)
         return ranges, pose
 
     def publish_cmd(self, v: float, w: float) -> None:

@@ -85,6 +85,7 @@ class Trainer:
         self.goals_assigned = 0
         self.env_steps = 0
         self.stop_requested = False
+        self.wall_time = 0.0  # seconds spent in train()
 
     @property
     def episode(self) -> int:
@@ -177,9 +178,18 @@ class Trainer:
     def load_state_dict(self, state: dict, source: str, resume: bool) -> None:
         saved = state.get("config", {})
         current = asdict(self.config)
-        for section in ("task", "learner") + (("exploration",) if resume else ()):
-            if saved.get(section) != current[section]:
-                diff = sorted(k for k in current[section] if saved.get(section, {}).get(k) != current[section][k])
+        # Resuming needs the same problem and learner; evaluating only needs the same network shape.
+        keys = (
+            {s: list(current[s]) for s in ("task", "learner", "exploration")}
+            if resume
+            else {
+                "task": ["beams"],
+                "learner": ["hidden", "dueling"],
+            }
+        )
+        for section, names in keys.items():
+            diff = sorted(k for k in names if saved.get(section, {}).get(k) != current[section][k])
+            if diff:
                 raise CheckpointError(f"{source}: checkpoint was trained with different {section} settings: {diff}")
         try:
             self.agent.load_state_dict(state["agent"])

@@ -1,0 +1,56 @@
+import os
+
+import numpy as np
+import pytest
+
+from tb_dql_agent.replay import ReplayBuffer
+
+
+def obs(v):
+    return np.full(4, v, dtype=np.float32)
+
+
+def test_observations_stored_once_and_next_obs_by_index():
+    rb = ReplayBuffer(100, 4)
+    for t in range(5):  # one episode of 5 steps: 6 observations
+        rb.add(obs(t), t % 5, float(t), obs(t + 1), t == 4, continues=t > 0)
+    rb.add(obs(10), 0, 0.0, obs(11), False, continues=False)  # a new episode starts a new slot
+    assert rb.filled == 8 and len(rb) == 6
+    o, a, r, n, d = rb.sample(6)
+    np.testing.assert_array_equal(n[:, 0], np.where(o[:, 0] == 10, 11, o[:, 0] + 1))
+    np.testing.assert_array_equal(r, np.where(o[:, 0] == 10, 0, o[:, 0]))
+    assert set(d[o[:, 0] == 4]) <= {1.0}
+
+
+def test_wraparound_never_samples_an_overwritten_pair():
+    rb = ReplayBuffer(7, 4, seed=3)
+    for t in range(50):
+        rb.add(obs(t), 0, 0.0, obs(t + 1), False, continues=t % 9 != 0)
+        if len(rb) >= 3:
+            o, _, _, n, _ = rb.sample(3)
+            np.testing.assert_array_equal(n[:, 0], o[:, 0] + 1)
+
+
+def test_float16_and_errors():
+    rb = ReplayBuffer(10, 4, dtype="float16")
+    rb.add(obs(0.5), 1, 1.0, obs(0.25), False, False)
+    assert rb.obs.dtype == np.float16 and rb.sample(1)[0].dtype == np.float32
+    with pytest.raises(ValueError, match="only 1 stored"):
+        rb.sample(2)
+    with pytest.raises(ValueError, match="dtype"):
+        ReplayBuffer(10, 4, dtype="float64")
+
+
+def rss_bytes() -> int:
+    with open(f"/proc/{os.getpid()}/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_a_million_transitions_fit_and_a_short_run_touches_little():
+    before = rss_bytes()
+    rb = ReplayBuffer(1_000_000, 364)
+    assert rb.nbytes <= 1.6e9
+    for t in range(2000):
+        rb.add(np.ones(364, np.float32), 0, 0.0, np.ones(364, np.float32), False, continues=t > 0)
+    assert rss_bytes() - before < 100e6  # pages are only mapped as they are written
+    assert ReplayBuffer(1_000_000, 364, dtype="float16").nbytes < 0.8e9

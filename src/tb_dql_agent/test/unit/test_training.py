@@ -1,0 +1,145 @@
+import csv
+
+import pytest
+import torch
+from conftest import small_config
+
+from tb_dql_agent import checkpoint as ckpt_module
+from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
+from tb_dql_agent.config import load_config
+from tb_dql_agent.train import DEFAULT_CONFIG
+from tb_dql_agent.train import main as train_main
+from tb_dql_agent.trainer import train
+from tb_stage_sim.errors import ConfigError
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_training_runs_and_counts(make_trainer, tmp_path):
+    trainer = make_trainer()
+    metrics = train(trainer, tmp_path)
+    assert [m.episode for m in metrics] == list(range(1, 7))
+    assert metrics[-1].env_steps == sum(m.steps for m in metrics)
+    assert all(m.collision or m.timeout for m in metrics)
+    assert trainer.agent.updates == metrics[-1].env_steps - 63  # one update per step once 64 are stored
+    assert len(rows(tmp_path / "metrics.csv")) == 6
+
+
+def test_stop_and_resume_equals_uninterrupted_run(make_trainer, tmp_path):
+    straight = tmp_path / "straight"
+    train(make_trainer(), straight)
+    split = tmp_path / "split"
+    train(make_trainer(run={"episodes": 3}), split)
+    resumed = make_trainer()
+    train(resumed, split, resume=True)
+    assert rows(split / "metrics.csv") == rows(straight / "metrics.csv")
+    a, b = load_checkpoint(split / "checkpoint.pt"), load_checkpoint(straight / "checkpoint.pt")
+    for name, tensor in a["agent"]["q"].items():
+        assert torch.equal(tensor, b["agent"]["q"][name]), name
+
+
+def test_stop_request_drops_only_the_unfinished_episode(make_trainer, tmp_path):
+    trainer = make_trainer()
+    original = trainer.env.step
+    calls = {"n": 0}
+
+    def step(action):
+        calls["n"] += 1
+        if calls["n"] == 150:
+            trainer.stop_requested = True
+        return original(action)
+
+    trainer.env.step = step
+    metrics = train(trainer, tmp_path)
+    assert 0 < len(metrics) < 6
+    saved = load_checkpoint(tmp_path / "checkpoint.pt")
+    assert len(saved["metrics"]) == len(metrics) == len(rows(tmp_path / "metrics.csv"))
+
+
+def test_interrupted_write_keeps_the_previous_checkpoint(make_trainer, tmp_path, monkeypatch):
+    trainer = make_trainer(run={"episodes": 3})
+    train(trainer, tmp_path)
+    good = load_checkpoint(tmp_path / "checkpoint.pt")
+
+    def dying_save(obj, f):
+        f.write(b"PK\x03\x04 half a checkpoint")
+        raise KeyboardInterrupt  # killed mid-write
+
+    monkeypatch.setattr(ckpt_module.torch, "save", dying_save)
+    with pytest.raises(KeyboardInterrupt):
+        ckpt_module.save_checkpoint({"x": 1}, tmp_path / "checkpoint.pt")
+    assert len(load_checkpoint(tmp_path / "checkpoint.pt")["metrics"]) == len(good["metrics"])
+    assert not list(tmp_path.glob(".checkpoint.pt.*"))
+
+    def full_disk(obj, f):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(ckpt_module.torch, "save", full_disk)
+    with pytest.raises(CheckpointError, match="No space left on device; previous one kept"):
+        ckpt_module.save_checkpoint({"x": 1}, tmp_path / "checkpoint.pt")
+    assert load_checkpoint(tmp_path / "checkpoint.pt")["format"] == ckpt_module.FORMAT
+
+
+def test_corrupt_and_mismatched_checkpoints(make_trainer, tmp_path):
+    path = tmp_path / "checkpoint.pt"
+    train(make_trainer(run={"episodes": 2}), tmp_path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(CheckpointError, match="not a readable checkpoint"):
+        load_checkpoint(path)
+    torch.save({"weights": torch.zeros(2)}, path)
+    with pytest.raises(CheckpointError, match="expected checkpoint format"):
+        load_checkpoint(path)
+    train(make_trainer(run={"episodes": 2}), tmp_path / "b")
+    other = make_trainer(learner={"hidden": 32})
+    with pytest.raises(CheckpointError, match=r"different learner settings: \['hidden'\]"):
+        other.load_state_dict(load_checkpoint(tmp_path / "b" / "checkpoint.pt"), "b", resume=True)
+
+
+def test_evaluation_cli_is_greedy_and_does_not_learn(make_trainer, tmp_path, capsys):
+    train(make_trainer(run={"episodes": 2}), tmp_path / "run")
+    code = train_main(
+        [
+            "--out",
+            str(tmp_path / "eval"),
+            "--evaluate",
+            str(tmp_path / "run" / "checkpoint.pt"),
+            "--episodes",
+            "2",
+            "--quiet",
+            "--seed",
+            "1",
+        ]
+    )
+    assert code == 0
+    evals = rows(tmp_path / "eval" / "eval.csv")
+    assert len(evals) == 2 and {r["epsilon"] for r in evals} == {"0.0"} and {r["decision"] for r in evals} == {"eval"}
+
+
+@pytest.mark.parametrize(
+    "overrides,message",
+    [
+        ({"exploration": {"method": "greedy"}}, r"exploration.method': expected one of"),
+        ({"learner": {"batchsize": 3}}, r"unknown field\(s\) \['learner.batchsize'\]"),
+        ({"learner": {"batch_size": 64, "replay_capacity": 10}}, "exceeds learner.replay_capacity"),
+        ({"exploration": {"epsilon_start": 1.5}}, r"exploration.epsilon_start': expected in \[0, 1\]"),
+        ({"learner": {"gamma": "high"}}, r"learner.gamma': expected a finite number"),
+    ],
+)
+def test_bad_config_is_one_clear_error(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config(DEFAULT_CONFIG, overrides)
+
+
+def test_cli_reports_bad_config(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("learner: {optimiser: sgd}\n")
+    assert train_main(["--config", str(bad), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "learner.optimiser" in capsys.readouterr().err
+
+
+def test_small_config_helper_matches_file():
+    assert small_config().learner.batch_size == 64
