@@ -12,6 +12,7 @@
   <arg name="evaluate" default="" doc="path of a checkpoint: greedy evaluation instead of training"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
+  <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame (map): pose from tf frame -> base_footprint"/>
   <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind an arbiter)"/>
 
   <include file="$(find tb_stage_sim)/launch/sim.launch">
@@ -31,6 +32,8 @@
     <param name="resume" value="$(arg resume)"/>
     <param name="evaluate" value="$(arg evaluate)"/>
     <param name="reset" value="service"/>
+    <param name="pose_frame" value="$(arg pose_frame)"/>
+    <param name="goal_frame" value="$(eval arg('pose_frame') or 'odom')"/>
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
   </node>
 </launch>

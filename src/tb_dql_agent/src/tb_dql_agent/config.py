@@ -7,18 +7,10 @@ from pathlib import Path
 
 import yaml
 
-from tb_stage_sim.config import from_dict
+from tb_stage_sim.config import constraint, from_dict, positive
 from tb_stage_sim.errors import ConfigError
 
 METHODS = ("static", "scenario", "dynamic")
-
-
-def _check(check, what: str) -> dict:
-    return {"check": check, "what": what}
-
-
-def _positive(x: float) -> bool:
-    return x > 0
 
 
 def _unit(x: float) -> bool:
@@ -27,58 +19,60 @@ def _unit(x: float) -> bool:
 
 @dataclass(frozen=True)
 class TaskConfig:
-    collision_distance: float = field(default=0.13, metadata=_check(_positive, "> 0 (m)"))
-    goal_tolerance: float = field(default=0.2, metadata=_check(_positive, "> 0 (m)"))
-    max_steps: int = field(default=500, metadata=_check(_positive, "a positive integer"))
+    collision_distance: float = field(default=0.13, metadata=constraint(positive, "> 0 (m)"))
+    goal_tolerance: float = field(default=0.2, metadata=constraint(positive, "> 0 (m)"))
+    max_steps: int = field(default=500, metadata=constraint(positive, "a positive integer"))
     reward_goal: float = 200.0
     reward_collision: float = -200.0
-    goal_min_separation: float = field(default=1.0, metadata=_check(lambda x: x >= 0, ">= 0 (m)"))
-    goal_min_robot_distance: float = field(default=0.5, metadata=_check(lambda x: x >= 0, ">= 0 (m)"))
-    beams: int = field(default=360, metadata=_check(_positive, "a positive integer"))
-    range_max: float = field(default=3.5, metadata=_check(_positive, "> 0 (m)"))
+    goal_min_separation: float = field(default=1.0, metadata=constraint(lambda x: x >= 0, ">= 0 (m)"))
+    goal_min_robot_distance: float = field(default=0.5, metadata=constraint(lambda x: x >= 0, ">= 0 (m)"))
+    beams: int = field(default=360, metadata=constraint(positive, "a positive integer"))
+    range_max: float = field(default=3.5, metadata=constraint(positive, "> 0 (m)"))
 
 
 @dataclass(frozen=True)
 class LearnerConfig:
-    replay_capacity: int = field(default=1_000_000, metadata=_check(lambda x: x >= 2, ">= 2"))
-    replay_dtype: str = field(default="float32", metadata=_check(lambda s: s in ("float32", "float16"), "float32|16"))
-    target_update: int = field(default=2000, metadata=_check(_positive, "a positive integer (optimizer steps)"))
-    gamma: float = field(default=0.99, metadata=_check(_unit, "in [0, 1]"))
-    learning_rate: float = field(default=2.525e-4, metadata=_check(_positive, "> 0"))
-    batch_size: int = field(default=64, metadata=_check(_positive, "a positive integer"))
-    learning_starts: int = field(default=64, metadata=_check(lambda x: x >= 1, ">= 1 (transitions)"))
-    optimizer: str = field(
-        default="rmsprop", metadata=_check(lambda s: s in ("rmsprop", "adam"), "'rmsprop' or 'adam'")
+    replay_capacity: int = field(default=1_000_000, metadata=constraint(lambda x: x >= 2, ">= 2"))
+    replay_dtype: str = field(
+        default="float32", metadata=constraint(lambda s: s in ("float32", "float16"), "'float32' or 'float16'")
     )
-    loss: str = field(default="mse", metadata=_check(lambda s: s in ("mse", "huber"), "'mse' or 'huber'"))
+    target_update: int = field(default=2000, metadata=constraint(positive, "a positive integer (optimizer steps)"))
+    gamma: float = field(default=0.99, metadata=constraint(_unit, "in [0, 1]"))
+    learning_rate: float = field(default=2.525e-4, metadata=constraint(positive, "> 0"))
+    batch_size: int = field(default=64, metadata=constraint(positive, "a positive integer"))
+    learning_starts: int = field(default=64, metadata=constraint(lambda x: x >= 1, ">= 1 (transitions)"))
+    optimizer: str = field(
+        default="rmsprop", metadata=constraint(lambda s: s in ("rmsprop", "adam"), "'rmsprop' or 'adam'")
+    )
+    loss: str = field(default="mse", metadata=constraint(lambda s: s in ("mse", "huber"), "'mse' or 'huber'"))
     double_dqn: bool = False
     dueling: bool = False
-    hidden: int = field(default=64, metadata=_check(_positive, "a positive integer"))
-    dropout: float = field(default=0.2, metadata=_check(lambda x: 0 <= x < 1, "in [0, 1)"))
+    hidden: int = field(default=64, metadata=constraint(positive, "a positive integer"))
+    dropout: float = field(default=0.2, metadata=constraint(lambda x: 0 <= x < 1, "in [0, 1)"))
 
 
 @dataclass(frozen=True)
 class ExplorationConfig:
-    method: str = field(default="dynamic", metadata=_check(lambda s: s in METHODS, f"one of {METHODS}"))
-    epsilon_start: float = field(default=1.0, metadata=_check(_unit, "in [0, 1]"))
-    epsilon_min: float = field(default=0.05, metadata=_check(_unit, "in [0, 1]"))
-    decay: float = field(default=0.99, metadata=_check(lambda x: 0 < x <= 1, "in (0, 1]"))
-    violation_window: int = field(default=7, metadata=_check(_positive, "a positive integer"))
+    method: str = field(default="dynamic", metadata=constraint(lambda s: s in METHODS, f"one of {METHODS}"))
+    epsilon_start: float = field(default=1.0, metadata=constraint(_unit, "in [0, 1]"))
+    epsilon_min: float = field(default=0.05, metadata=constraint(_unit, "in [0, 1]"))
+    decay: float = field(default=0.99, metadata=constraint(lambda x: 0 < x <= 1, "in (0, 1]"))
+    violation_window: int = field(default=7, metadata=constraint(positive, "a positive integer"))
     scenario_penalty: float = 4.5
-    scenario_alpha: float = field(default=1.0, metadata=_check(lambda x: -1 <= x <= 1, "in [-1, 1]"))
-    dynamic_goal_rate: float = field(default=0.5, metadata=_check(_unit, "in [0, 1]"))
-    dynamic_max_violations: int = field(default=10, metadata=_check(lambda x: x >= 0, ">= 0"))
-    dynamic_rate: float = field(default=0.01, metadata=_check(lambda x: 0 < x < 1, "in (0, 1)"))
+    scenario_alpha: float = field(default=1.0, metadata=constraint(lambda x: -1 <= x <= 1, "in [-1, 1]"))
+    dynamic_goal_rate: float = field(default=0.5, metadata=constraint(_unit, "in [0, 1]"))
+    dynamic_max_violations: int = field(default=10, metadata=constraint(lambda x: x >= 0, ">= 0"))
+    dynamic_rate: float = field(default=0.01, metadata=constraint(lambda x: 0 < x < 1, "in (0, 1)"))
 
 
 @dataclass(frozen=True)
 class RunConfig:
-    episodes: int = field(default=818, metadata=_check(_positive, "a positive integer"))
+    episodes: int = field(default=818, metadata=constraint(positive, "a positive integer"))
     seed: int = 0
     world: str = "arena_4x4"
-    checkpoint_every: int = field(default=50, metadata=_check(lambda x: x >= 0, ">= 0 (0: only at the end)"))
+    checkpoint_every: int = field(default=50, metadata=constraint(lambda x: x >= 0, ">= 0 (0: only at the end)"))
     save_replay: bool = False
-    torch_threads: int = field(default=1, metadata=_check(_positive, "a positive integer"))
+    torch_threads: int = field(default=1, metadata=constraint(positive, "a positive integer"))
 
 
 @dataclass(frozen=True)

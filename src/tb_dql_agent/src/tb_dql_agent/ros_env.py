@@ -36,6 +36,8 @@ class RosEnv:
         collision_topic: str = "/stage_sim/collision",
         set_goal_service: str = "/stage_sim/set_goal",
         goal_frame: str = "odom",
+        pose_frame: str = "",
+        base_frame: str = "base_footprint",
         step_timeout: float = 10.0,
     ):
         self.beams, self.step_timeout, self.goal_frame = beams, step_timeout, goal_frame
@@ -58,6 +60,13 @@ class RosEnv:
         self.reset_service = reset_service
         self.set_goal_proxy = rospy.ServiceProxy(set_goal_service, SetGoal) if set_goal_service else None
         self._last_stamp = rospy.Time(0)
+        # Pose from /odom (simulation) or from tf pose_frame -> base_frame (e.g. "map" when SLAM runs).
+        self.pose_frame, self.base_frame = pose_frame, base_frame
+        if pose_frame:
+            import tf2_ros
+
+            self.tf_buffer = tf2_ros.Buffer()
+            self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
 
     # --- callbacks ---------------------------------------------------------------------------------------------
     def _on_scan(self, msg: LaserScan) -> None:
@@ -117,11 +126,30 @@ class RosEnv:
             odom = next((o for o in self.odom if o.header.stamp >= t), self.odom[-1])
             collided = self.contacts.get(t.to_nsec(), False)
         self._last_stamp = t
-        p = odom.pose.pose
         ranges = np.asarray(scan.ranges, dtype=np.float32)
         if ranges.shape != (self.beams,):
             raise ScanError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
+        if self.pose_frame:
+            return ranges, self._tf_pose(t), collided
+        p = odom.pose.pose
         return ranges, (p.position.x, p.position.y, yaw_of(p.orientation)), collided
+
+    def _tf_pose(self, stamp: rospy.Time) -> Pose:
+        """The robot in pose_frame at the scan's time; the latest transform if that time is not available in 1 s."""
+        at = stamp
+        for _ in range(20):  # wall time: in lockstep, sim time stands still while we wait
+            if self.tf_buffer.can_transform(self.pose_frame, self.base_frame, at):
+                break
+            threading.Event().wait(0.05)
+        else:
+            rospy.logwarn_throttle(
+                10.0,
+                f"tf {self.pose_frame} -> {self.base_frame} at {stamp.to_sec():.3f}: "
+                "not available, using the latest",
+            )
+            at = rospy.Time(0)
+        t = self.tf_buffer.lookup_transform(self.pose_frame, self.base_frame, at).transform
+        return t.translation.x, t.translation.y, yaw_of(t.rotation)
 
     def reset(self) -> tuple[np.ndarray, Pose]:
         with self.cond:  # the observation must come after the reset, not be the latched one from before

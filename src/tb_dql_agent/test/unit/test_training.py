@@ -2,7 +2,7 @@ import csv
 
 import pytest
 import torch
-from conftest import small_config
+from agent_helpers import small_config
 
 from tb_dql_agent import checkpoint as ckpt_module
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint

@@ -12,35 +12,35 @@ from tb_stage_sim.errors import ConfigError
 T = TypeVar("T")
 
 
-def _positive(x: float) -> bool:
+def positive(x: float) -> bool:
     return x > 0
 
 
-def _non_negative(x: float) -> bool:
+def non_negative(x: float) -> bool:
     return x >= 0
 
 
-def _check(check: Any, what: str) -> dict:
+def constraint(check: Any, what: str) -> dict:
     return {"check": check, "what": what}
 
 
 @dataclass(frozen=True)
 class LidarConfig:
-    beams: int = field(default=360, metadata=_check(_positive, "a positive integer"))
+    beams: int = field(default=360, metadata=constraint(positive, "a positive integer"))
     angle_min: float = 0.0
-    range_min: float = field(default=0.12, metadata=_check(_non_negative, ">= 0"))
-    range_max: float = field(default=3.5, metadata=_check(_positive, "> 0"))
+    range_min: float = field(default=0.12, metadata=constraint(non_negative, ">= 0"))
+    range_max: float = field(default=3.5, metadata=constraint(positive, "> 0"))
     # Mount of base_scan in base_footprint (x, y, z) and base_link's height: the Burger's URDF.
     mount_x: float = -0.032
     mount_y: float = 0.0
     mount_z: float = 0.182
     base_link_z: float = 0.010
     # Gaussian range noise: sigma = noise_std + noise_rel * range (LDS-01 datasheet: ~0.015 m near, 5 % far).
-    noise_std: float = field(default=0.0, metadata=_check(_non_negative, ">= 0"))
-    noise_rel: float = field(default=0.0, metadata=_check(_non_negative, ">= 0"))
+    noise_std: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
+    noise_rel: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
     # Value for beams without a valid return: "inf" (REP 117) or "zero" (what hls_lfcd_lds_driver publishes).
-    no_return: str = field(default="inf", metadata=_check(lambda s: s in ("inf", "zero"), "'inf' or 'zero'"))
-    scan_time: float = field(default=0.2, metadata=_check(_positive, "> 0"))
+    no_return: str = field(default="inf", metadata=constraint(lambda s: s in ("inf", "zero"), "'inf' or 'zero'"))
+    scan_time: float = field(default=0.2, metadata=constraint(positive, "> 0"))
 
     @property
     def angle_increment(self) -> float:
@@ -51,17 +51,17 @@ class LidarConfig:
 class OdometryNoiseConfig:
     """Wheel slip: each period's driven distance and rotation are scaled by (1 + N(0, sigma))."""
 
-    linear: float = field(default=0.0, metadata=_check(_non_negative, ">= 0"))
-    angular: float = field(default=0.0, metadata=_check(_non_negative, ">= 0"))
+    linear: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
+    angular: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
 
 
 @dataclass(frozen=True)
 class SimConfig:
-    control_period: float = field(default=0.2, metadata=_check(_positive, "> 0 (seconds)"))
-    substeps: int = field(default=10, metadata=_check(_positive, "a positive integer"))
-    max_linear: float = field(default=0.22, metadata=_check(_positive, "> 0 (m/s)"))
-    max_angular: float = field(default=2.84, metadata=_check(_positive, "> 0 (rad/s)"))
-    robot_radius: float = field(default=0.105, metadata=_check(_positive, "> 0 (m)"))
+    control_period: float = field(default=0.2, metadata=constraint(positive, "> 0 (seconds)"))
+    substeps: int = field(default=10, metadata=constraint(positive, "a positive integer"))
+    max_linear: float = field(default=0.22, metadata=constraint(positive, "> 0 (m/s)"))
+    max_angular: float = field(default=2.84, metadata=constraint(positive, "> 0 (rad/s)"))
+    robot_radius: float = field(default=0.105, metadata=constraint(positive, "> 0 (m)"))
     lidar: LidarConfig = field(default_factory=LidarConfig)
     odom_noise: OdometryNoiseConfig = field(default_factory=OdometryNoiseConfig)
 

@@ -1,7 +1,6 @@
 import pytest
 
-from tb_stage_sim.config import LidarConfig, SimConfig
-from tb_stage_sim.world import load_world, parse_world
+from tb_stage_sim.world import load_world
 
 
 @pytest.fixture
@@ -12,13 +11,3 @@ def arena():
 @pytest.fixture
 def maze():
     return load_world("maze_physical")
-
-
-def make_world(**overrides):
-    data = {"bounds": [-2.0, -2.0, 2.0, 2.0], "spawn": [0.0, 0.0, 0.0]}
-    data.update(overrides)
-    return parse_world(data, "inline.yaml")
-
-
-def noiseless(**lidar) -> SimConfig:
-    return SimConfig(lidar=LidarConfig(**lidar))

@@ -1,7 +1,7 @@
 import math
 
 import pytest
-from conftest import make_world
+from sim_helpers import make_world
 
 from tb_stage_sim.kinematics import check_command, integrate_arc, wrap_angle
 from tb_stage_sim.simulator import Pose2D, Simulator

@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import make_world, noiseless
+from sim_helpers import make_world, noiseless
 
 from tb_stage_sim.config import LidarConfig, OdometryNoiseConfig, SimConfig
 from tb_stage_sim.simulator import Pose2D, Simulator
