@@ -4,6 +4,7 @@ SHELL := /bin/bash
 ROOT := $(abspath .)
 ENV := source $(ROOT)/tools/env.sh
 OUT ?= $(ROOT)/out
+DEMO_EPISODES ?= 60
 
 .PHONY: setup build demo test test-core test-ros lint bench clean
 
@@ -18,6 +19,8 @@ demo: build
 	@mkdir -p $(OUT)
 	@$(ENV) && roslaunch tb_stage_sim demo.launch out:=$(OUT)/demo_maze.png 2>&1 | grep -v '^\s*$$' | tail -20 || true
 	@test -s $(OUT)/demo_maze.png && echo "demo: wrote $(OUT)/demo_maze.png"
+	@$(ENV) && python -m tb_dql_agent.train --method dynamic --episodes $(DEMO_EPISODES) --out $(OUT)/demo_train --quiet
+	@$(ENV) && python -m tb_dql_agent.results $(OUT)/demo_train -o $(OUT)/demo_train.png --smooth 5
 
 test: build lint test-ros test-core
 

@@ -54,8 +54,16 @@ def main(argv: list[str] | None = None) -> int:
     by_method: dict = {}
     for m, s in runs:
         path = out / f"{m}_s{s}" / "metrics.csv"
-        if path.exists():
-            by_method.setdefault(m, []).append(read_metrics(path))
+        if not path.exists():
+            continue
+        try:
+            metrics = read_metrics(path)
+        except ValueError:
+            continue
+        if len(metrics["episode"]) < args.episodes:  # still running or stopped: left out of the figure
+            print(f"fig4: {path} has {len(metrics['episode'])} of {args.episodes} episodes; left out", file=sys.stderr)
+            continue
+        by_method.setdefault(m, []).append(metrics)
     if not by_method:
         print(f"fig4: no metrics under {out}", file=sys.stderr)
         return 2

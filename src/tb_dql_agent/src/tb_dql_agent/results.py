@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 import math
+import sys
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -117,3 +119,27 @@ def markdown_table(rows: list[dict[str, str]]) -> str:
     lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     lines += ["| " + " | ".join(r[k] for k in keys) + " |" for r in rows]
     return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description="Plot Fig. 4 panels and a summary table from run directories' metrics.csv.")
+    p.add_argument("runs", nargs="+", help="run directories (or metrics CSV files); grouped by their 'method' column")
+    p.add_argument("-o", "--out", required=True, help="output PNG")
+    p.add_argument("--smooth", type=int, default=20, help="moving-average window of the violations panel")
+    args = p.parse_args(argv)
+    by_method: dict[str, list[dict[str, np.ndarray]]] = {}
+    for run in args.runs:
+        path = Path(run) / "metrics.csv" if Path(run).is_dir() else Path(run)
+        try:
+            metrics = read_metrics(path)
+        except (OSError, ValueError) as exc:
+            print(f"results: {path}: {exc}", file=sys.stderr)
+            return 2
+        by_method.setdefault(str(metrics["method"][0]), []).append(metrics)
+    print(plot_fig4(by_method, Path(args.out), args.smooth))
+    print(markdown_table(summary_table(by_method)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
