@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.10)
+project(tb_dwa_assist)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
+  tf2_geometry_msgs tb_msgs)
+
+catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
+
+# The planner core: plain C++17, no ROS headers.
+add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/window.cpp src/critics.cpp
+  src/dwa.cpp src/astar.cpp src/stuck.cpp)
+target_include_directories(tb_dwa_core PUBLIC include)
+
+add_executable(bench_dwa bench/bench_dwa.cpp)
+target_link_libraries(bench_dwa tb_dwa_core)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_dwa_core test/test_window.cpp test/test_trajectory.cpp test/test_critics.cpp
+    test/test_dwa.cpp test/test_astar.cpp test/test_grid.cpp test/main.cpp)
+  target_link_libraries(test_dwa_core tb_dwa_core)
+endif()

@@ -1,0 +1,25 @@
+// No progress toward the target for a while: the planner is in a local minimum and should recover.
+#pragma once
+
+#include "tb_dwa_assist/geometry.hpp"
+
+namespace tb_dwa_assist {
+
+class StuckDetector {
+ public:
+  StuckDetector(double window_s = 3.0, double min_progress_m = 0.05) : window_(window_s), min_progress_(min_progress_m) {}
+
+  // Feed the distance to the target at time t (s); true once it has not improved by min_progress for window_s.
+  bool update(double t, double distance_to_target);
+  void reset() { started_ = false; }
+
+ private:
+  double window_, min_progress_;
+  bool started_ = false;
+  double best_ = 0.0, since_ = 0.0;
+};
+
+// Turn in place toward the freest direction (largest scan range), at `w` rad/s.
+Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w);
+
+}  // namespace tb_dwa_assist

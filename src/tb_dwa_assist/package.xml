@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>tb_dwa_assist</name>
+  <version>0.1.0</version>
+  <description>Dynamic Window Approach planner (ROS-free C++17 library) and the DWA arbiter node that takes over from the DQN near obstacles.</description>
+  <maintainer email="dev@tb-dql.invalid">tb_dql developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>tb_msgs</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,35 @@
+// maze_physical (src/tb_stage_sim/worlds/maze_physical.yaml) rasterised for the planner tests.
+#pragma once
+
+#include <cmath>
+
+#include "tb_dwa_assist/grid.hpp"
+
+namespace tb_dwa_assist::test {
+
+struct Box {
+  double cx, cy, sx, sy;
+};
+
+inline void fillBox(Grid& g, const Box& b) {
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      const Point p = g.toWorld({x, y});
+      if (std::abs(p.x - b.cx) <= b.sx / 2 + 1e-9 && std::abs(p.y - b.cy) <= b.sy / 2 + 1e-9) g.set({x, y}, true);
+    }
+  }
+}
+
+inline Grid mazeGrid(double resolution = 0.05) {
+  Grid g(static_cast<int>(std::round(3.85 / resolution)), static_cast<int>(std::round(2.85 / resolution)), resolution,
+         {-0.55, -0.55});
+  const Box boxes[] = {
+      {1.35, -0.525, 3.9, 0.05}, {1.35, 2.275, 3.9, 0.05}, {-0.525, 0.875, 0.05, 2.9}, {3.275, 0.875, 0.05, 2.9},
+      {1.0, 0.35, 0.05, 1.7},    {2.2, 1.425, 0.05, 1.65}, {3.15, 0.9, 0.15, 0.25},    {2.9, 0.9, 0.1, 0.6},
+      {3.1, 1.25, 0.3, 0.1},     {3.1, 0.55, 0.3, 0.1},    {1.6, 1.75, 0.21, 0.21},
+  };
+  for (const auto& b : boxes) fillBox(g, b);
+  return g;
+}
+
+}  // namespace tb_dwa_assist::test

@@ -1,0 +1,32 @@
+#include <gtest/gtest.h>
+
+#include "maze.hpp"
+#include "tb_dwa_assist/astar.hpp"
+
+using namespace tb_dwa_assist;
+
+TEST(AStar, FindsAPathThroughTheMaze) {
+  const Grid inflated = test::mazeGrid().inflated(0.105);
+  const auto path = planPath(inflated, {0.0, 0.0}, {3.0, 1.9});
+  ASSERT_TRUE(path.has_value());
+  for (const auto& p : *path) EXPECT_FALSE(inflated.occupied(inflated.toCell(p)));
+  double length = 0.0;
+  for (size_t i = 1; i < path->size(); ++i) length += distance((*path)[i - 1], (*path)[i]);
+  EXPECT_GT(length, 4.6);  // over wall_a, under wall_b, up the right corridor: ~4.9 m against 3.55 m straight
+  EXPECT_LT(length, 6.0);
+}
+
+TEST(AStar, NoPathWhenTheGoalIsWalledOff) {
+  Grid g = test::mazeGrid();
+  test::fillBox(g, {2.725, 1.4, 1.05, 0.05});  // close the right corridor above the router enclosure
+  const Grid inflated = g.inflated(0.105);
+  EXPECT_FALSE(planPath(inflated, {0.0, 0.0}, {3.0, 1.9}).has_value());
+  EXPECT_FALSE(planPath(inflated, {0.0, 0.0}, {9.0, 9.0}).has_value());  // outside the map
+}
+
+TEST(AStar, LookaheadPoint) {
+  const std::vector<Point> path{{0, 0}, {0.1, 0}, {0.2, 0}, {0.3, 0}, {0.4, 0}, {0.5, 0}};
+  const Point p = lookaheadPoint(path, {0.1, 0.05}, 0.25);
+  EXPECT_NEAR(p.x, 0.4, 1e-12);
+  EXPECT_NEAR(lookaheadPoint(path, {0.45, 0}, 1.0).x, 0.5, 1e-12);
+}

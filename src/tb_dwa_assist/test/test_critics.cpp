@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include "tb_dwa_assist/critics.hpp"
+
+using namespace tb_dwa_assist;
+
+namespace {
+ObstacleField wallAt(double x) {
+  ObstacleField f({0, 0}, 1.5, 0.01);
+  std::vector<Point> wall;
+  for (double y = -1.4; y <= 1.4; y += 0.005) wall.push_back({x, y});
+  f.addPoints(wall);
+  f.build();
+  return f;
+}
+}  // namespace
+
+TEST(Critics, HeadingPrefersTheArcEndingTowardTheTarget) {
+  const Point target{1.0, 1.0};
+  const auto left = simulateArc({0, 0, 0}, {0.2, 0.5}, 1.7, 0.1);
+  const auto right = simulateArc({0, 0, 0}, {0.2, -0.5}, 1.7, 0.1);
+  EXPECT_GT(headingScore(left, target), headingScore(right, target));
+  EXPECT_NEAR(headingScore(simulateArc({0, 0, 0}, {0.2, 0}, 1.0, 0.1), {5, 0}), 1.0, 1e-12);
+}
+
+TEST(Critics, ClearancePrefersTheArcAwayFromTheWall) {
+  const auto field = wallAt(0.6);
+  const auto toward = simulateArc({0, 0, 0}, {0.22, 0.0}, 1.7, 0.1);
+  const auto away = simulateArc({0, 0, 0}, {0.22, 1.0}, 1.7, 0.1);
+  const Clearance c_toward = clearanceAlong(toward, field, 0.105), c_away = clearanceAlong(away, field, 0.105);
+  EXPECT_GT(clearanceScore(c_away, 0.5), clearanceScore(c_toward, 0.5));
+  EXPECT_NEAR(c_toward.min_gap, 0.6 - 0.374 - 0.105, 0.02);  // 1.7 s at 0.22 m/s ends 0.374 m ahead
+}
+
+TEST(Critics, VelocityPrefersFaster) {
+  EXPECT_GT(velocityScore({0.2, 0.0}, 0.22), velocityScore({0.05, 0.0}, 0.22));
+  EXPECT_DOUBLE_EQ(velocityScore({0.0, 1.0}, 0.22), 0.0);
+}
+
+TEST(Critics, AdmissibleOnlyWhenTheRobotCanStopBeforeContact) {
+  const auto field = wallAt(0.3);
+  const auto straight = simulateArc({0, 0, 0}, {0.22, 0.0}, 1.7, 0.1);
+  const Clearance c = clearanceAlong(straight, field, 0.105);
+  EXPECT_LT(c.distance_to_hit, 0.2);
+  EXPECT_TRUE(admissible({0.22, 0.0}, c, 2.5, 0.2));    // 4.4 cm in the period, then brakes in 1 cm
+  EXPECT_FALSE(admissible({0.22, 0.0}, c, 0.05, 0.2));  // brakes in 48 cm
+  EXPECT_FALSE(admissible({0.22, 0.0}, c, 2.5, 1.0));   // a 1 s period drives 22 cm first
+  const Clearance spin = clearanceAlong(simulateArc({0, 0, 0}, {0.0, 1.0}, 1.7, 0.1), field, 0.105);
+  EXPECT_TRUE(admissible({0.0, 1.0}, spin, 2.5, 0.2));
+}

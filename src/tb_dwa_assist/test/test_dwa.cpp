@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "tb_dwa_assist/dwa.hpp"
+
+using namespace tb_dwa_assist;
+
+namespace {
+std::vector<Point> wallPoints(double x) {
+  std::vector<Point> wall;
+  for (double y = -1.5; y <= 1.5; y += 0.01) wall.push_back({x, y});
+  return wall;
+}
+}  // namespace
+
+TEST(Dwa, FacingAWallAt15cmItTurnsInPlaceOrAway) {
+  // At rest, 0.15 m from a wall straight ahead, the path leading off to the left: the 17 cm takeover case, where
+  // stock ROS DWA cannot rotate from rest (min_vel_trans and the acceleration window leave no in-place turn).
+  ObstacleField field({0, 0}, 1.5, 0.01);
+  field.addPoints(wallPoints(0.15));
+  field.build();
+  DwaPlanner dwa{DwaConfig{}};
+  const DwaResult r = dwa.plan({0, 0, 0}, {0.0, 0.0}, {0.0, 1.0}, field);
+  ASSERT_TRUE(r.found);
+  const auto& best = r.candidates[r.best];
+  EXPECT_LT(r.cmd.v, 0.05);
+  EXPECT_GT(r.cmd.w, 0.3);
+  EXPECT_GT(best.gap.min_gap, -1e-9);
+}
+
+TEST(Dwa, NoAdmissibleArcHitsAnObstacle) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Point> pts;
+    for (int i = 0; i < 60; ++i) {
+      Point p{u(rng), u(rng)};
+      if (std::hypot(p.x, p.y) > 0.2) pts.push_back(p);
+    }
+    ObstacleField field({0, 0}, 1.5, 0.01);
+    field.addPoints(pts);
+    field.build();
+    DwaConfig cfg;
+    cfg.planner.acc_v = 2.5;
+    DwaPlanner dwa{cfg};
+    const DwaResult r = dwa.plan({0, 0, 0}, {0.1, 0.0}, {1.0, 1.0}, field);
+    for (const auto& c : r.candidates) {
+      if (!c.admissible) continue;
+      // Exact check against the points: driving one period and braking (v^2 / 2a) never touches one.
+      const Trajectory t = simulateArc({0, 0, 0}, c.vel, cfg.horizon, 0.005);
+      const double stop = c.vel.v * cfg.period + c.vel.v * c.vel.v / (2.0 * cfg.planner.acc_v);
+      double s = 0.0;
+      Point prev{0, 0};
+      for (const auto& p : t.poses) {
+        s += std::hypot(p.x - prev.x, p.y - prev.y);
+        prev = {p.x, p.y};
+        if (s > stop) break;
+        for (const auto& q : pts) ASSERT_GT(std::hypot(p.x - q.x, p.y - q.y), cfg.robot_radius - 1e-9);
+      }
+    }
+  }
+}
+
+TEST(Dwa, DrivesTowardAnOpenTarget) {
+  ObstacleField field({0, 0}, 1.5, 0.02);
+  field.build();
+  DwaPlanner dwa{DwaConfig{}};
+  const DwaResult r = dwa.plan({0, 0, 0}, {0.1, 0.0}, {1.0, 0.0}, field);
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.cmd.v, 0.22, 1e-9);
+  EXPECT_NEAR(r.cmd.w, 0.0, 0.05);
+}

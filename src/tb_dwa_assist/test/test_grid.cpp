@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tb_dwa_assist/grid.hpp"
+#include "tb_dwa_assist/obstacles.hpp"
+#include "tb_dwa_assist/stuck.hpp"
+
+using namespace tb_dwa_assist;
+
+TEST(Grid, FromOccupancyAndUnknownPolicy) {
+  const std::vector<int8_t> data{0, 100, -1, 50};
+  const Grid free_unknown = Grid::fromOccupancy(2, 2, 0.1, {0, 0}, data, 65, UnknownPolicy::kFree);
+  EXPECT_FALSE(free_unknown.occupied({0, 0}));
+  EXPECT_TRUE(free_unknown.occupied({1, 0}));
+  EXPECT_FALSE(free_unknown.occupied({0, 1}));
+  EXPECT_FALSE(free_unknown.occupied({1, 1}));
+  EXPECT_TRUE(Grid::fromOccupancy(2, 2, 0.1, {0, 0}, data, 65, UnknownPolicy::kOccupied).occupied({0, 1}));
+}
+
+TEST(Grid, BadMapsAreClearErrors) {
+  EXPECT_THROW(Grid::fromOccupancy(2, 2, 0.0, {0, 0}, {0, 0, 0, 0}, 65, UnknownPolicy::kFree), std::invalid_argument);
+  try {
+    Grid::fromOccupancy(3, 2, 0.05, {0, 0}, {0, 0, 0}, 65, UnknownPolicy::kFree);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 cells, expected width x height = 6"), std::string::npos);
+  }
+}
+
+TEST(Grid, DistanceFieldIsEuclidean) {
+  Grid g(50, 50, 0.1, {0, 0});
+  g.set({10, 10}, true);
+  const auto d = g.distanceField();
+  EXPECT_NEAR(d[10 * 50 + 13], 0.3, 1e-6);
+  EXPECT_NEAR(d[14 * 50 + 13], 0.5, 1e-6);  // 3-4-5
+  const Grid inflated = g.inflated(0.25);
+  EXPECT_TRUE(inflated.occupied({12, 11}));
+  EXPECT_FALSE(inflated.occupied({13, 10}));
+}
+
+TEST(ObstacleField, PointsAndMapAreConservative) {
+  ObstacleField f({0, 0}, 1.0, 0.02);
+  f.addPoints({{0.5, 0.0}});
+  f.build();
+  EXPECT_LE(f.distance({0.0, 0.0}), 0.5);
+  EXPECT_GT(f.distance({0.0, 0.0}), 0.47);
+  EXPECT_DOUBLE_EQ(f.distance({5.0, 5.0}), 1.0);
+}
+
+TEST(Stuck, DetectsNoProgressAndRecoversTowardFreeSpace) {
+  StuckDetector s(3.0, 0.05);
+  EXPECT_FALSE(s.update(0.0, 1.0));
+  EXPECT_FALSE(s.update(2.0, 0.99));
+  EXPECT_TRUE(s.update(3.1, 0.98));
+  EXPECT_FALSE(s.update(3.2, 0.9));  // progress resets the clock
+  double ranges[360];
+  for (double& r : ranges) r = 0.3;
+  ranges[270] = 0.0;  // no return on the right: free
+  const Velocity v = recoveryCommand(ranges, 360, 0.0, 2 * M_PI / 360, 1.0);
+  EXPECT_EQ(v.v, 0.0);
+  EXPECT_LT(v.w, 0.0);
+}
