@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
+find_package(catkin REQUIRED COMPONENTS roscpp actionlib geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
   tf2_geometry_msgs tb_msgs)
 
 catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
@@ -18,6 +18,14 @@ add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/wi
   src/dwa.cpp src/astar.cpp src/stuck.cpp)
 target_include_directories(tb_dwa_core PUBLIC include)
 
+add_executable(dwa_arbiter nodes/dwa_arbiter.cpp)
+target_include_directories(dwa_arbiter PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(dwa_arbiter tb_dwa_core ${catkin_LIBRARIES})
+add_dependencies(dwa_arbiter ${catkin_EXPORTED_TARGETS})
+install(TARGETS dwa_arbiter tb_dwa_core RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 add_executable(bench_dwa bench/bench_dwa.cpp)
 target_link_libraries(bench_dwa tb_dwa_core)
 
@@ -25,4 +33,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dwa_core test/test_window.cpp test/test_trajectory.cpp test/test_critics.cpp
     test/test_dwa.cpp test/test_astar.cpp test/test_grid.cpp test/main.cpp)
   target_link_libraries(test_dwa_core tb_dwa_core)
+  find_package(rostest REQUIRED)
+  add_rostest(test/walls.test)
+  add_rostest(test/walls.test ARGS arbiter:=false)
+  add_rostest(test/drive_home.test)
 endif()

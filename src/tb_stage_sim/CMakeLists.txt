@@ -5,7 +5,7 @@ find_package(catkin REQUIRED COMPONENTS rospy tb_msgs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS rospy tb_msgs)
 
-catkin_install_python(PROGRAMS nodes/stage_sim_node nodes/scripted_driver nodes/render_world
+catkin_install_python(PROGRAMS nodes/stage_sim_node nodes/scripted_driver nodes/render_world nodes/world_map_server
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -31,7 +31,7 @@ int main() {
   double sink = 0.0;
   for (int rep = 0; rep < 200; ++rep) {
     const auto t0 = Clock::now();
-    ObstacleField field({pose.x, pose.y}, 1.2, 0.025);
+    ObstacleField field({pose.x, pose.y}, 0.8, 0.01);
     field.addMap(map);
     field.addPoints(scan);
     field.build();

@@ -7,7 +7,7 @@
 
 namespace tb_dwa_assist {
 
-std::optional<std::vector<Point>> planPath(const Grid& grid, Point start_w, Point goal_w) {
+std::optional<std::vector<Point>> planPath(const Grid& grid, Point start_w, Point goal_w, PathCost cost) {
   const Cell start = grid.toCell(start_w), goal = grid.toCell(goal_w);
   if (!grid.inside(start) || !grid.inside(goal) || grid.occupied(goal)) return std::nullopt;
   const int w = grid.width(), h = grid.height();
@@ -42,8 +42,9 @@ std::optional<std::vector<Point>> planPath(const Grid& grid, Point start_w, Poin
         if (dx != 0 && dy != 0 && (grid.occupied({c.x + dx, c.y}) || grid.occupied({c.x, c.y + dy})) && !leaving) {
           continue;  // no corner cutting between two blocked cells
         }
-        const double step = (dx != 0 && dy != 0) ? M_SQRT2 : 1.0;
         const int nid = id(n);
+        double step = (dx != 0 && dy != 0) ? M_SQRT2 : 1.0;
+        if (cost.clearance) step *= 1.0 + cost.weight * std::max(0.0, 1.0 - (*cost.clearance)[nid] / cost.radius);
         if (g[cur] + step < g[nid]) {
           g[nid] = g[cur] + step;
           parent[nid] = cur;
@@ -60,7 +61,19 @@ std::optional<std::vector<Point>> planPath(const Grid& grid, Point start_w, Poin
   return path;
 }
 
-Point lookaheadPoint(const std::vector<Point>& path, Point position, double lookahead) {
+bool lineOfSight(const Grid& grid, Point a, Point b, double skip) {
+  const double length = distance(a, b);
+  const double step = grid.resolution() / 2.0;
+  for (double s = 0.0; s <= length; s += step) {
+    if (s < skip) continue;
+    const double t = length > 0 ? s / length : 0.0;
+    if (grid.occupied(grid.toCell({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}))) return false;
+  }
+  return true;
+}
+
+Point lookaheadPoint(const std::vector<Point>& path, Point position, double lookahead, const Grid* inflated,
+                     double start_clearance) {
   if (path.empty()) return position;
   size_t closest = 0;
   double best = 1e18;
@@ -71,10 +84,13 @@ Point lookaheadPoint(const std::vector<Point>& path, Point position, double look
       closest = i;
     }
   }
+  size_t chosen = std::min(closest + 1, path.size() - 1);
   for (size_t i = closest; i < path.size(); ++i) {
-    if (distance(path[i], position) >= lookahead) return path[i];
+    if (distance(path[i], position) > lookahead) break;
+    if (inflated && !lineOfSight(*inflated, position, path[i], start_clearance)) break;
+    chosen = i;
   }
-  return path.back();
+  return path[chosen];
 }
 
 }  // namespace tb_dwa_assist

@@ -15,9 +15,7 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, dou
   Clearance c;
   const double start_gap = field.distance({traj.start.x, traj.start.y}) - robot_radius;
   c.min_gap = start_gap;
-  // Touching already (gap <= 0): only getting deeper counts as a contact, so the robot can leave.
-  const double contact_below = std::min(0.0, start_gap) - 1e-9;
-  double travelled = 0.0;
+  double travelled = 0.0, end_gap = start_gap;
   Point prev{traj.start.x, traj.start.y};
   for (const auto& p : traj.poses) {
     const double before = travelled;
@@ -25,10 +23,19 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, dou
     prev = {p.x, p.y};
     const double gap = field.distance({p.x, p.y}) - robot_radius;
     c.min_gap = std::min(c.min_gap, gap);
-    if (gap < contact_below && c.distance_to_hit >= 1e9) {
-      // The contact lies somewhere after the last free sample: count only the distance up to that sample.
-      c.distance_to_hit = before;
-    }
+    end_gap = gap;
+    // Free at the start: the first sample in contact. Touching already: any sample deeper than the start.
+    const bool contact = start_gap > 0.0 ? gap < 0.0 : gap < start_gap - 1e-9;
+    if (contact && c.distance_to_hit >= 1e9) c.distance_to_hit = before;  // only the distance up to the last free one
+  }
+  // Touching, a translating arc must set off away from the obstacle and end farther out than it started (the
+  // field is quantised and reads 0 inside obstacles, so it cannot see a millimetre deeper); a pure rotation keeps
+  // the disc where it is.
+  if (start_gap <= 0.0 && std::abs(traj.vel.v) > 1e-9) {
+    const Point away = field.awayFrom({traj.start.x, traj.start.y});
+    const double sign = traj.vel.v > 0 ? 1.0 : -1.0;
+    const double outward = sign * (std::cos(traj.start.yaw) * away.x + std::sin(traj.start.yaw) * away.y);
+    if (outward < 0.2 || end_gap <= start_gap + 1e-9) c.distance_to_hit = 0.0;
   }
   return c;
 }

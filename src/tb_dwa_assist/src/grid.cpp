@@ -47,48 +47,36 @@ void Grid::set(Cell c, bool occupied) {
 }
 
 std::vector<float> Grid::distanceField() const {
-  // Separable exact squared EDT (Felzenszwalb & Huttenlocher 2012): columns, then rows.
-  const float inf = 1e20f;
+  // Separable exact squared EDT (Felzenszwalb & Huttenlocher 2012): columns, then rows. "Far" is a large finite
+  // value in double precision, so the parabola intersections stay exact.
+  const double far = 1e12;
   const int w = width_, h = height_;
-  std::vector<float> f(static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < f.size(); ++i) f[i] = cells_[i] ? 0.0f : inf;
+  std::vector<double> f(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = cells_[i] ? 0.0 : far;
   const int n_max = std::max(w, h);
-  std::vector<float> line(n_max), out(n_max), z(n_max + 1);
+  std::vector<double> line(n_max), out(n_max), z(n_max + 1);
   std::vector<int> v(n_max);
   auto transform1d = [&](int n) {
+    auto meet = [&](int q, int p) { return ((line[q] + double(q) * q) - (line[p] + double(p) * p)) / (2.0 * (q - p)); };
     int k = 0;
     v[0] = 0;
-    z[0] = -inf;
-    z[1] = inf;
+    z[0] = -std::numeric_limits<double>::infinity();
+    z[1] = std::numeric_limits<double>::infinity();
     for (int q = 1; q < n; ++q) {
-      float s;
-      while (true) {
-        const int p = v[k];
-        s = ((line[q] + float(q) * q) - (line[p] + float(p) * p)) / (2.0f * (q - p));
-        if (s <= z[k] && k > 0) {
-          --k;
-          continue;
-        }
-        if (s <= z[k]) {  // k == 0 and the new parabola dominates from -inf
-          v[0] = q;
-          z[1] = inf;
-          k = -1;
-        }
-        break;
+      double s = meet(q, v[k]);
+      while (s <= z[k]) {
+        --k;
+        s = meet(q, v[k]);
       }
-      if (k >= 0) {
-        ++k;
-        v[k] = q;
-        z[k] = s;
-        z[k + 1] = inf;
-      } else {
-        k = 0;
-      }
+      ++k;
+      v[k] = q;
+      z[k] = s;
+      z[k + 1] = std::numeric_limits<double>::infinity();
     }
     k = 0;
     for (int q = 0; q < n; ++q) {
       while (z[k + 1] < q) ++k;
-      const float d = float(q - v[k]);
+      const double d = double(q - v[k]);
       out[q] = d * d + line[v[k]];
     }
   };
@@ -103,8 +91,11 @@ std::vector<float> Grid::distanceField() const {
     for (int x = 0; x < w; ++x) f[y * w + x] = out[x];
   }
   const bool any = std::any_of(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; });
-  for (auto& d : f) d = any ? std::sqrt(d) * static_cast<float>(resolution_) : std::numeric_limits<float>::infinity();
-  return f;
+  std::vector<float> dist(f.size());
+  for (size_t i = 0; i < f.size(); ++i) {
+    dist[i] = any ? static_cast<float>(std::sqrt(f[i]) * resolution_) : std::numeric_limits<float>::infinity();
+  }
+  return dist;
 }
 
 Grid Grid::inflated(double radius) const {

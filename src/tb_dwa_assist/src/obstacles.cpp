@@ -41,9 +41,25 @@ double ObstacleField::distance(Point p) const {
   if (!any_) return radius_;
   const Cell c = grid_.toCell(p);
   if (!grid_.inside(c)) return radius_;
-  // Cell centres are up to half a diagonal from the true point: report the conservative (smaller) distance.
-  const double d = dist_[c.y * grid_.width() + c.x] - 0.7072 * grid_.resolution();
+  // The query point and the obstacle's edge are each up to half a cell diagonal from the cell centres the field
+  // measures between: report the conservative (smaller) distance.
+  const double d = dist_[c.y * grid_.width() + c.x] - 1.4143 * grid_.resolution();
   return std::max(0.0, std::min(d, radius_));
+}
+
+double ObstacleField::raw(Cell c) const {
+  if (!grid_.inside(c)) return radius_;
+  return dist_[c.y * grid_.width() + c.x];
+}
+
+Point ObstacleField::awayFrom(Point p) const {
+  if (!any_) return {0.0, 0.0};
+  const Cell c = grid_.toCell(p);
+  const int k = 2;
+  const double gx = raw({c.x + k, c.y}) - raw({c.x - k, c.y});
+  const double gy = raw({c.x, c.y + k}) - raw({c.x, c.y - k});
+  const double n = std::hypot(gx, gy);
+  return n > 1e-12 ? Point{gx / n, gy / n} : Point{0.0, 0.0};
 }
 
 }  // namespace tb_dwa_assist

@@ -24,9 +24,30 @@ TEST(AStar, NoPathWhenTheGoalIsWalledOff) {
   EXPECT_FALSE(planPath(inflated, {0.0, 0.0}, {9.0, 9.0}).has_value());  // outside the map
 }
 
+TEST(AStar, ClearanceCostKeepsToTheMiddleOfTheCorridor) {
+  const Grid map = test::mazeGrid();
+  const Grid inflated = map.inflated(0.125);
+  const auto clearance = map.distanceField();
+  const auto path = planPath(inflated, {2.5, 1.9}, {2.5, 0.2}, PathCost{&clearance, 0.35, 5.0});
+  ASSERT_TRUE(path.has_value());
+  for (const auto& p : *path) {
+    if (p.y > 0.7 && p.y < 1.2) EXPECT_NEAR(p.x, 2.54, 0.08);  // between wall_b (2.25) and the router boxes (2.85)
+  }
+}
+
 TEST(AStar, LookaheadPoint) {
   const std::vector<Point> path{{0, 0}, {0.1, 0}, {0.2, 0}, {0.3, 0}, {0.4, 0}, {0.5, 0}};
   const Point p = lookaheadPoint(path, {0.1, 0.05}, 0.25);
-  EXPECT_NEAR(p.x, 0.4, 1e-12);
+  EXPECT_NEAR(p.x, 0.3, 1e-12);  // the farthest within 0.25 m
   EXPECT_NEAR(lookaheadPoint(path, {0.45, 0}, 1.0).x, 0.5, 1e-12);
+}
+
+TEST(AStar, LookaheadNeverCutsTheCornerOfWallB) {
+  // Beside wall_b's lower end, the path turns west under it: the chord to a far path point would cross the wall.
+  const Grid inflated = test::mazeGrid().inflated(0.125);
+  const auto path = planPath(inflated, {2.36, 0.73}, {0.0, 0.0});
+  ASSERT_TRUE(path.has_value());
+  const Point p = lookaheadPoint(*path, {2.36, 0.73}, 0.4, &inflated);
+  EXPECT_TRUE(lineOfSight(inflated, {2.36, 0.73}, p, 0.15));
+  EXPECT_GT(p.x, 2.25);  // still on the robot's side of the wall's end
 }

@@ -19,9 +19,12 @@ class ObstacleField {
 
   // Distance (m) from p to the closest obstacle; `radius` when none is in the window or p is outside it.
   double distance(Point p) const;
+  // Unit vector pointing away from the closest obstacle at p (central differences); zero where the field is flat.
+  Point awayFrom(Point p) const;
   double radius() const { return radius_; }
 
  private:
+  double raw(Cell c) const;
   Grid grid_;
   std::vector<float> dist_;
   double radius_;

@@ -1,0 +1,34 @@
+# DWA arbiter parameters. planner: the paper's Table 2 (ROS's stock DWA defaults); robot: what a TurtleBot3 Burger
+# can execute. Samples are drawn from the intersection, so no command exceeds the robot (docs/method.md).
+takeover_distance: 0.17    # m: the DWA drives when the closest scan return is this close (paper §3.4)
+planner: {min_v: 0.0, max_v: 0.55, max_w: 1.0, acc_v: 2.5, acc_w: 3.2}
+robot: {min_v: 0.0, max_v: 0.22, max_w: 2.84, acc_v: 2.5, acc_w: 3.2}
+period: 0.2                # s: one DQN step
+horizon: 1.7               # s of arc simulated per sample
+dt: 0.1                    # s between arc samples
+v_samples: 20
+w_samples: 40
+c1: 1.0                    # eq. 3: G = c1 (c2 heading + c3 dist + c4 velocity); c2..c4 = Fox et al.'s 2, 0.2, 0.2
+c2: 2.0
+c3: 0.2
+c4: 0.2
+robot_radius: 0.105
+clearance_cap: 0.3         # m: gaps above this score the same
+inflation: 0.125           # m: A* keeps the robot centre this far from occupied cells
+lookahead: 0.4             # m along the A* path
+path_clearance: 0.35       # m: A* pays extra for cells closer than this to an obstacle
+local_radius: 0.8          # m: half-size of the local obstacle field (arcs reach 0.37 m + radius + cap)
+local_resolution: 0.01     # m
+occupied_threshold: 65     # OccupancyGrid value from which a cell is occupied (map_server's 0.65)
+unknown_cells: free        # free | occupied: GMapping's -1 cells
+sensor_timeout: 0.5        # s (sim time): older scan/odom/tf -> zero velocity
+map_frame: map
+base_frame: base_footprint
+home_x: 0.0
+home_y: 0.0
+home_tolerance: 0.1        # m
+home_timeout: 120.0        # s (sim time)
+stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free space
+recovery_turn: 1.0         # rad/s
+recovery_time: 1.0         # s of turning once stuck
+sync_to_clock: true        # lockstep: decide on the scan stamped "now" (false on a robot)

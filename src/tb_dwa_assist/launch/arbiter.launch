@@ -1,0 +1,11 @@
+<launch>
+  <!-- The DWA arbiter alone: DQN commands on /dql/cmd_vel in, /cmd_vel out. -->
+  <arg name="config" default="$(find tb_dwa_assist)/config/dwa.yaml"/>
+  <arg name="takeover_distance" default="0.17" doc="m: DWA drives when the closest obstacle is this close"/>
+  <arg name="sync_to_clock" default="true" doc="true with the lockstep simulator, false on a robot"/>
+  <node pkg="tb_dwa_assist" type="dwa_arbiter" name="dwa_arbiter" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="takeover_distance" value="$(arg takeover_distance)"/>
+    <param name="sync_to_clock" value="$(arg sync_to_clock)"/>
+  </node>
+</launch>

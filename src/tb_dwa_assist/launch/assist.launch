@@ -1,0 +1,38 @@
+<launch>
+  <!-- Simulator + map source + DWA arbiter + DQL agent: the agent's /cmd_vel goes through the arbiter (Fig. 3b). -->
+  <arg name="world" default="maze_physical"/>
+  <arg name="noise" default="none"/>
+  <arg name="seed" default="0"/>
+  <arg name="method" default="dynamic"/>
+  <arg name="episodes" default="77" doc="the paper's physical run: 77 episodes"/>
+  <arg name="out" default="$(env PWD)/runs/assist_$(arg method)_s$(arg seed)"/>
+  <arg name="reset" default="drive" doc="between episodes: drive (DWA drive-home action) or service (teleport)"/>
+  <arg name="assisted_replay" default="executed" doc="what replay stores when the DWA drove: executed, skip or dqn"/>
+  <arg name="takeover_distance" default="0.17"/>
+  <arg name="required" default="true"/>
+  <arg name="overrides" default="{}"/>
+
+  <include file="$(find tb_stage_sim)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="noise" value="$(arg noise)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <node pkg="tb_stage_sim" type="world_map_server" name="world_map_server">
+    <param name="world" value="$(arg world)"/>
+  </node>
+  <include file="$(find tb_dwa_assist)/launch/arbiter.launch">
+    <arg name="takeover_distance" value="$(arg takeover_distance)"/>
+  </include>
+  <include file="$(find tb_dql_agent)/launch/agent.launch">
+    <arg name="method" value="$(arg method)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="episodes" value="$(arg episodes)"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="out" value="$(arg out)"/>
+    <arg name="reset" value="$(arg reset)"/>
+    <arg name="assisted_replay" value="$(arg assisted_replay)"/>
+    <arg name="cmd_vel_topic" value="/dql/cmd_vel"/>
+    <arg name="required" value="$(arg required)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
+  </include>
+</launch>

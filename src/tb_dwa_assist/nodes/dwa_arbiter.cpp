@@ -1,0 +1,396 @@
+// dwa_arbiter: passes the DQN's command through, or the DWA's when the closest obstacle is within the takeover
+// distance (paper §3.4, Fig. 3b); drives the robot home between episodes. Only message, parameter and time
+// conversion lives here; planning is the tb_dwa_core library.
+#include <actionlib/server/simple_action_server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tb_msgs/ArbiterState.h>
+#include <tb_msgs/DriveHomeAction.h>
+#include <tf2/utils.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+
+#include "tb_dwa_assist/astar.hpp"
+#include "tb_dwa_assist/dwa.hpp"
+#include "tb_dwa_assist/stuck.hpp"
+
+namespace tb = tb_dwa_assist;
+
+namespace {
+
+tb::Limits readLimits(ros::NodeHandle& nh, const std::string& ns, tb::Limits d) {
+  nh.param(ns + "/min_v", d.min_v, d.min_v);
+  nh.param(ns + "/max_v", d.max_v, d.max_v);
+  nh.param(ns + "/max_w", d.max_w, d.max_w);
+  nh.param(ns + "/acc_v", d.acc_v, d.acc_v);
+  nh.param(ns + "/acc_w", d.acc_w, d.acc_w);
+  return d;
+}
+
+bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
+
+}  // namespace
+
+class Arbiter {
+ public:
+  Arbiter(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : tf_listener_(tf_buffer_), action_(nh, "drive_home", [this](const tb_msgs::DriveHomeGoalConstPtr& g) { driveHome(g); }, false) {
+    tb::DwaConfig c;
+    c.planner = readLimits(pnh, "planner", c.planner);
+    c.robot = readLimits(pnh, "robot", c.robot);
+    pnh.param("period", c.period, c.period);
+    pnh.param("horizon", c.horizon, c.horizon);
+    pnh.param("dt", c.dt, c.dt);
+    pnh.param("v_samples", c.v_samples, c.v_samples);
+    pnh.param("w_samples", c.w_samples, c.w_samples);
+    pnh.param("c1", c.c1, c.c1);
+    pnh.param("c2", c.c2, c.c2);
+    pnh.param("c3", c.c3, c.c3);
+    pnh.param("c4", c.c4, c.c4);
+    pnh.param("robot_radius", c.robot_radius, c.robot_radius);
+    pnh.param("clearance_cap", c.clearance_cap, c.clearance_cap);
+    planner_.emplace(c);
+    pnh.param("takeover_distance", takeover_, 0.17);
+    pnh.param("sensor_timeout", sensor_timeout_, 0.5);
+    pnh.param("lookahead", lookahead_, 0.4);
+    pnh.param("inflation", inflation_, c.robot_radius + 0.02);
+    pnh.param("local_radius", local_radius_, 0.8);
+    pnh.param("local_resolution", local_resolution_, 0.01);
+    pnh.param("occupied_threshold", occupied_threshold_, 65);
+    std::string unknown;
+    pnh.param<std::string>("unknown_cells", unknown, "free");
+    if (unknown != "free" && unknown != "occupied") {
+      ROS_WARN("~unknown_cells: expected 'free' or 'occupied', got '%s'; using 'free'", unknown.c_str());
+      unknown = "free";
+    }
+    unknown_ = unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied;
+    pnh.param<std::string>("map_frame", map_frame_, "map");
+    pnh.param<std::string>("base_frame", base_frame_, "base_footprint");
+    pnh.param("home_x", home_.x, 0.0);
+    pnh.param("home_y", home_.y, 0.0);
+    pnh.param("home_tolerance", home_tolerance_, 0.1);
+    pnh.param("home_timeout", home_timeout_, 120.0);
+    pnh.param("stuck_time", stuck_time_, 3.0);
+    pnh.param("recovery_turn", recovery_turn_, 1.0);
+    pnh.param("sync_to_clock", sync_to_clock_, true);
+    pnh.param("recovery_time", recovery_time_, 1.0);
+    pnh.param("path_clearance", path_clearance_, 0.35);
+    stuck_ = tb::StuckDetector(stuck_time_, 0.05);
+
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+    state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
+    ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
+    map_sub_ = nh.subscribe("map", 1, &Arbiter::onMap, this);
+    scan_sub_ = nh.subscribe("scan", 5, &Arbiter::onScan, this, fast);
+    odom_sub_ = nh.subscribe("odom", 20, &Arbiter::onOdom, this, fast);
+    goal_sub_ = nh.subscribe("goal", 5, &Arbiter::onGoal, this);
+    dqn_sub_ = nh.subscribe("dql/cmd_vel", 20, &Arbiter::onDqn, this, fast);
+    action_.start();
+  }
+
+ private:
+  // --- inputs ---------------------------------------------------------------------------------------------------
+  void onMap(const nav_msgs::OccupancyGridConstPtr& m) {
+    try {
+      const auto& o = m->info.origin;
+      if (std::abs(tf2::getYaw(o.orientation)) > 1e-6) throw std::invalid_argument("map: rotated origins are not supported");
+      tb::Grid grid = tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height),
+                                              m->info.resolution, {o.position.x, o.position.y}, m->data,
+                                              occupied_threshold_, unknown_);
+      std::lock_guard<std::mutex> lock(mutex_);
+      map_ = grid;
+      inflated_ = grid.inflated(inflation_);
+      clearance_ = grid.distanceField();
+      ROS_INFO("dwa_arbiter: map %ux%u at %.3f m", m->info.width, m->info.height, m->info.resolution);
+    } catch (const std::invalid_argument& e) {
+      ROS_ERROR("dwa_arbiter: /map rejected: %s (keeping the previous map)", e.what());
+    }
+  }
+
+  void onScan(const sensor_msgs::LaserScanConstPtr& s) {
+    if (!(s->angle_increment != 0.0) || !std::isfinite(s->angle_increment) || s->ranges.empty()) {
+      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /scan with angle_increment %g and %zu ranges ignored", s->angle_increment,
+                        s->ranges.size());
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    scan_ = s;
+    scan_cv_.notify_all();
+  }
+
+  void onOdom(const nav_msgs::OdometryConstPtr& o) {
+    if (!std::isfinite(o->twist.twist.linear.x) || !std::isfinite(o->twist.twist.angular.z)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    odom_ = o;
+    scan_cv_.notify_all();
+  }
+
+  void onGoal(const geometry_msgs::PoseStampedConstPtr& g) {
+    geometry_msgs::PoseStamped in_map;
+    try {
+      in_map = tf_buffer_.transform(*g, map_frame_, ros::Duration(0.2));
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /goal in '%s' not usable in '%s': %s", g->header.frame_id.c_str(),
+                        map_frame_.c_str(), e.what());
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    goal_ = tb::Point{in_map.pose.position.x, in_map.pose.position.y};
+    path_.reset();
+  }
+
+  void onDqn(const geometry_msgs::Twist& dqn) {
+    if (action_.isActive()) return;  // driving home: the DQN is not in charge
+    if (sync_to_clock_) {
+      // Lockstep: the DQN answered the scan stamped "now"; decide on that scan, not on the one before it.
+      std::unique_lock<std::mutex> lock(mutex_);
+      const ros::Time now = ros::Time::now();
+      scan_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
+        return scan_ && scan_->header.stamp >= now && odom_ && odom_->header.stamp >= now;
+      });
+    }
+    tb_msgs::ArbiterState state;
+    state.dqn_cmd = dqn;
+    geometry_msgs::Twist out;
+    std::string why;
+    std::optional<tb::Pose2D> pose = robotPose(&why);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double closest = closestObstacle();
+    state.closest_obstacle = closest;
+    if (!finite(dqn)) {
+      state.controller = "stop";
+      state.reason = "non-finite DQN command";
+      ROS_WARN_THROTTLE(2.0, "dwa_arbiter: non-finite /dql/cmd_vel refused");
+    } else if (!sensorsFresh(&why) || !pose) {
+      state.controller = "stop";
+      state.reason = why;
+      ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", why.c_str());
+    } else if (closest <= takeover_) {
+      if (last_controller_ != "dwa") ++takeovers_;
+      state.controller = "dwa";
+      state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(takeover_);
+      out = dwaCommand(*pose, goal_ ? *goal_ : aheadOf(*pose), &state.controller);
+      ++dwa_steps_;
+    } else {
+      state.controller = "dqn";
+      out = dqn;
+      ++dqn_steps_;
+    }
+    last_controller_ = state.controller;
+    publish(out, state);
+  }
+
+  // --- helpers (mutex held) --------------------------------------------------------------------------------------
+  double closestObstacle() const {
+    if (!scan_) return 1e9;
+    double best = scan_->range_max;
+    for (float r : scan_->ranges) {
+      if (std::isfinite(r) && r >= scan_->range_min && r <= scan_->range_max) best = std::min(best, double(r));
+    }
+    return best;
+  }
+
+  bool sensorsFresh(std::string* why) const {
+    const ros::Time now = ros::Time::now();
+    if (!scan_ || (now - scan_->header.stamp).toSec() > sensor_timeout_) {
+      *why = "no /scan younger than " + std::to_string(sensor_timeout_) + " s";
+      return false;
+    }
+    if (!odom_ || (now - odom_->header.stamp).toSec() > sensor_timeout_) {
+      *why = "no /odom younger than " + std::to_string(sensor_timeout_) + " s";
+      return false;
+    }
+    return true;
+  }
+
+  std::optional<tb::Pose2D> robotPose(std::string* why) {
+    try {
+      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0));
+      if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
+        *why = "tf " + map_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
+        return std::nullopt;
+      }
+      return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
+    } catch (const tf2::TransformException& e) {
+      *why = std::string("tf: ") + e.what();
+      return std::nullopt;
+    }
+  }
+
+  tb::Point aheadOf(const tb::Pose2D& p) const { return {p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)}; }
+
+  std::vector<tb::Point> scanPoints(const tb::Pose2D& pose) const {
+    std::vector<tb::Point> pts;
+    if (!scan_) return pts;
+    // base_scan sits on the robot's axis; its small offset is below the local field's resolution.
+    for (size_t i = 0; i < scan_->ranges.size(); ++i) {
+      const double r = scan_->ranges[i];
+      if (!std::isfinite(r) || r < scan_->range_min || r > scan_->range_max) continue;
+      const double a = pose.yaw + scan_->angle_min + i * scan_->angle_increment;
+      pts.push_back({pose.x + r * std::cos(a), pose.y + r * std::sin(a)});
+    }
+    return pts;
+  }
+
+  geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller) {
+    const tb::Point final_target = target;
+    const double t_now = ros::Time::now().toSec();
+    if (t_now < recovery_until_) {  // keep turning toward free space for a while once stuck
+      *controller = "recovery";
+      geometry_msgs::Twist out;
+      out.angular.z = recovery_w_;
+      return out;
+    }
+    if (!map_.empty()) {
+      if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
+        path_ = tb::planPath(inflated_, {pose.x, pose.y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0});
+        path_goal_ = target;
+        if (!path_) ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
+      }
+      if (path_) target = tb::lookaheadPoint(*path_, {pose.x, pose.y}, lookahead_, &inflated_, inflation_ + 0.03);
+    }
+    tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
+    field.addMap(map_);
+    field.addPoints(scanPoints(pose));
+    field.build();
+    const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
+    const tb::DwaResult r = planner_->plan(pose, current, target, field);
+    geometry_msgs::Twist out;
+    // Progress is judged on the final target: the look-ahead point moves with the robot.
+    const bool stuck = stuck_.update(t_now, std::hypot(final_target.x - pose.x, final_target.y - pose.y));
+    if (!r.found || stuck) {
+      const auto& s = *scan_;
+      std::vector<double> ranges(s.ranges.begin(), s.ranges.end());
+      const tb::Velocity rec = tb::recoveryCommand(ranges.data(), int(ranges.size()), s.angle_min, s.angle_increment,
+                                                   recovery_turn_);
+      out.angular.z = rec.w;
+      *controller = "recovery";
+      if (stuck) {
+        stuck_.reset();
+        recovery_until_ = t_now + recovery_time_;
+        recovery_w_ = rec.w;
+      }
+      return out;
+    }
+    out.linear.x = r.cmd.v;
+    out.angular.z = r.cmd.w;
+    return out;
+  }
+
+  void publish(const geometry_msgs::Twist& out, tb_msgs::ArbiterState& state) {
+    state.header.stamp = ros::Time::now();
+    state.cmd = out;
+    state.takeovers = takeovers_;
+    state.dwa_steps = dwa_steps_;
+    state.dqn_steps = dqn_steps_;
+    cmd_pub_.publish(out);
+    state_pub_.publish(state);
+  }
+
+  // --- drive home ------------------------------------------------------------------------------------------------
+  void driveHome(const tb_msgs::DriveHomeGoalConstPtr& goal) {
+    tb_msgs::DriveHomeResult result;
+    const tb::Point target{goal->target.x, goal->target.y};
+    const double tolerance = goal->tolerance > 0 ? goal->tolerance : home_tolerance_;
+    const double timeout = goal->timeout > 0 ? goal->timeout : home_timeout_;
+    const ros::Time start = ros::Time::now();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      path_.reset();
+      stuck_.reset();
+    }
+    ros::Time last_scan;
+    const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
+    const ros::WallTime wall_start = ros::WallTime::now();
+    while (ros::ok()) {
+      std::string why;
+      const std::optional<tb::Pose2D> pose = robotPose(&why);
+      std::unique_lock<std::mutex> lock(mutex_);
+      tb_msgs::ArbiterState state;
+      state.controller = "drive_home";
+      state.closest_obstacle = closestObstacle();
+      geometry_msgs::Twist out;
+      const bool fresh = sensorsFresh(&why) && pose;
+      const double remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
+      result.distance = remaining;
+      std::string outcome;
+      if (action_.isPreemptRequested()) outcome = "preempted";
+      else if (fresh && remaining <= tolerance) outcome = "reached";
+      else if ((ros::Time::now() - start).toSec() > timeout || ros::WallTime::now() - wall_start > wall_limit)
+        outcome = fresh ? "timeout" : "no_sensors";
+      if (!outcome.empty()) {
+        publish(out, state);  // stop
+        lock.unlock();
+        result.success = outcome == "reached";
+        result.outcome = outcome;
+        if (outcome == "preempted") action_.setPreempted(result);
+        else if (result.success) action_.setSucceeded(result);
+        else action_.setAborted(result, outcome);
+        return;
+      }
+      if (fresh) {
+        std::string controller = "drive_home";
+        out = dwaCommand(*pose, target, &controller);
+        state.reason = controller;
+      } else {
+        state.reason = why;
+      }
+      last_scan = scan_ ? scan_->header.stamp : ros::Time();
+      publish(out, state);
+      tb_msgs::DriveHomeFeedback fb;
+      fb.distance = remaining;
+      fb.controller = state.reason;
+      action_.publishFeedback(fb);
+      // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
+      scan_cv_.wait_for(lock, std::chrono::milliseconds(500),
+                        [&] { return scan_ && scan_->header.stamp > last_scan; });
+    }
+  }
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  actionlib::SimpleActionServer<tb_msgs::DriveHomeAction> action_;
+  ros::Publisher cmd_pub_, state_pub_;
+  ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_;
+  std::optional<tb::DwaPlanner> planner_;
+  std::mutex mutex_;
+  std::condition_variable scan_cv_;
+  tb::Grid map_, inflated_;
+  std::vector<float> clearance_;
+  double path_clearance_ = 0.35;
+  sensor_msgs::LaserScanConstPtr scan_;
+  nav_msgs::OdometryConstPtr odom_;
+  std::optional<tb::Point> goal_;
+  std::optional<std::vector<tb::Point>> path_;
+  tb::Point path_goal_;
+  tb::Point home_;
+  tb::StuckDetector stuck_;
+  int replan_counter_ = 0;
+  std::string last_controller_ = "dqn";
+  uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
+  double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
+  double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
+  bool sync_to_clock_ = true;
+  double recovery_time_ = 1.0, recovery_until_ = 0.0, recovery_w_ = 0.0;
+  int occupied_threshold_;
+  tb::UnknownPolicy unknown_;
+  std::string map_frame_, base_frame_;
+};
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "dwa_arbiter");
+  ros::NodeHandle nh, pnh("~");
+  Arbiter arbiter(nh, pnh);
+  ros::AsyncSpinner spinner(4);  // the drive-home action blocks its thread while callbacks keep coming
+  spinner.start();
+  ros::waitForShutdown();
+  return 0;
+}

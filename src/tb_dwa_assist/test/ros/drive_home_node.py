@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""Drive-home from five poses in maze_physical ends within tolerance of (0, 0)."""
+
+import math
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from geometry_msgs.msg import Pose2D
+from nav_msgs.msg import Odometry
+from tb_msgs.msg import DriveHomeAction, DriveHomeGoal
+from tb_msgs.srv import Teleport
+
+POSES = [(2.6, 1.9, 0.0), (1.6, 0.2, math.pi), (0.3, 1.8, -1.0), (2.9, 0.1, 1.5), (1.4, 1.0, 0.5)]
+
+
+class TestDriveHome(unittest.TestCase):
+    def test_from_five_poses(self) -> None:
+        rospy.init_node("test_drive_home")
+        rospy.wait_for_service("/stage_sim/teleport", 30.0)
+        teleport = rospy.ServiceProxy("/stage_sim/teleport", Teleport)
+        client = actionlib.SimpleActionClient("drive_home", DriveHomeAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30.0)), "no drive_home action server")
+        for x, y, yaw in POSES:
+            self.assertTrue(teleport(Pose2D(x, y, yaw)).success)
+            goal = DriveHomeGoal(target=Pose2D(0.0, 0.0, 0.0), tolerance=0.1, timeout=120.0)
+            client.send_goal(goal)
+            self.assertTrue(self._wait(client), "no result")
+            result = client.get_result()
+            truth = rospy.wait_for_message("/stage_sim/ground_truth", Odometry, timeout=10.0).pose.pose.position
+            self.assertTrue(result.success, f"from ({x}, {y}): {result.outcome}, {result.distance:.2f} m left")
+            self.assertLess(math.hypot(truth.x, truth.y), 0.15, f"from ({x}, {y}) ended at ({truth.x}, {truth.y})")
+
+    def _wait(self, client) -> bool:
+        import threading
+
+        for _ in range(1800):  # wall time: 180 s per pose
+            if client.get_state() not in (actionlib.GoalStatus.PENDING, actionlib.GoalStatus.ACTIVE):
+                return True
+            threading.Event().wait(0.1)
+        return False
+
+
+if __name__ == "__main__":
+    rostest.rosrun("tb_dwa_assist", "drive_home", TestDriveHome)
