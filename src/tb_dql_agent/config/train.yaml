@@ -17,6 +17,7 @@ learner:
   learning_starts: 64
   optimizer: rmsprop         # rmsprop + mse as ROBOTIS; or adam + huber
   loss: mse
+  assisted_replay: executed  # DWA-driven steps: executed (nearest action) | skip | dqn
   double_dqn: false
   dueling: false
 exploration:

@@ -10,10 +10,10 @@
   <arg name="out" default="$(env PWD)/runs/ros_$(arg method)_s$(arg seed)" doc="metrics.csv and checkpoint.pt"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
   <arg name="evaluate" default="" doc="path of a checkpoint: greedy evaluation instead of training"/>
+  <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame: pose from tf frame -> base_footprint"/>
+  <arg name="cmd_vel_topic" default="/cmd_vel"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
-  <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame (map): pose from tf frame -> base_footprint"/>
-  <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind an arbiter)"/>
 
   <include file="$(find tb_stage_sim)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -21,19 +21,18 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="noise" value="$(arg noise)"/>
   </include>
-  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" required="$(arg required)">
-    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
-    <param name="config" value="$(arg config)"/>
-    <param name="method" value="$(arg method)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="episodes" value="$(arg episodes)"/>
-    <param name="world" value="$(arg world)"/>
-    <param name="out" value="$(arg out)"/>
-    <param name="resume" value="$(arg resume)"/>
-    <param name="evaluate" value="$(arg evaluate)"/>
-    <param name="reset" value="service"/>
-    <param name="pose_frame" value="$(arg pose_frame)"/>
-    <param name="goal_frame" value="$(eval arg('pose_frame') or 'odom')"/>
-    <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
-  </node>
+  <include file="$(find tb_dql_agent)/launch/agent.launch">
+    <arg name="method" value="$(arg method)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="episodes" value="$(arg episodes)"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="out" value="$(arg out)"/>
+    <arg name="resume" value="$(arg resume)"/>
+    <arg name="evaluate" value="$(arg evaluate)"/>
+    <arg name="pose_frame" value="$(arg pose_frame)"/>
+    <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <arg name="required" value="$(arg required)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
+  </include>
 </launch>

@@ -12,9 +12,11 @@ c1: 1.0                    # eq. 3: G = c1 (c2 heading + c3 dist + c4 velocity);
 c2: 2.0
 c3: 0.2
 c4: 0.2
-robot_radius: 0.105
+robot_radius: 0.105        # m: the body disc
+sensor_x: -0.032           # m: the LiDAR, forward of base_footprint
+sensor_clearance: 0.135    # m kept clear around the LiDAR: the DQN's 0.13 m collision test plus 5 mm
 clearance_cap: 0.3         # m: gaps above this score the same
-inflation: 0.125           # m: A* keeps the robot centre this far from occupied cells
+inflation: 0.14            # m: A* keeps the robot centre this far from occupied cells
 lookahead: 0.4             # m along the A* path
 path_clearance: 0.35       # m: A* pays extra for cells closer than this to an obstacle
 local_radius: 0.8          # m: half-size of the local obstacle field (arcs reach 0.37 m + radius + cap)

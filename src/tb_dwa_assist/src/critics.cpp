@@ -11,9 +11,18 @@ double headingScore(const Trajectory& traj, const Point& target) {
   return 1.0 - std::abs(error) / M_PI;
 }
 
-Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, double robot_radius) {
+double gapAt(const Pose2D& p, const ObstacleField& field, const Footprint& fp) {
+  double gap = field.distance({p.x, p.y}) - fp.radius;
+  if (fp.sensor_radius > 0.0) {
+    const Point sensor{p.x + fp.sensor_x * std::cos(p.yaw), p.y + fp.sensor_x * std::sin(p.yaw)};
+    gap = std::min(gap, field.distance(sensor) - fp.sensor_radius);
+  }
+  return gap;
+}
+
+Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint) {
   Clearance c;
-  const double start_gap = field.distance({traj.start.x, traj.start.y}) - robot_radius;
+  const double start_gap = gapAt(traj.start, field, footprint);
   c.min_gap = start_gap;
   double travelled = 0.0, end_gap = start_gap;
   Point prev{traj.start.x, traj.start.y};
@@ -21,7 +30,7 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, dou
     const double before = travelled;
     travelled += distance(prev, {p.x, p.y});
     prev = {p.x, p.y};
-    const double gap = field.distance({p.x, p.y}) - robot_radius;
+    const double gap = gapAt(p, field, footprint);
     c.min_gap = std::min(c.min_gap, gap);
     end_gap = gap;
     // Free at the start: the first sample in contact. Touching already: any sample deeper than the start.
@@ -29,8 +38,8 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, dou
     if (contact && c.distance_to_hit >= 1e9) c.distance_to_hit = before;  // only the distance up to the last free one
   }
   // Touching, a translating arc must set off away from the obstacle and end farther out than it started (the
-  // field is quantised and reads 0 inside obstacles, so it cannot see a millimetre deeper); a pure rotation keeps
-  // the disc where it is.
+  // field is quantised and reads 0 inside obstacles, so it cannot see a millimetre deeper). Rotations are judged by
+  // the samples alone: they keep the body disc in place but swing the sensor disc.
   if (start_gap <= 0.0 && std::abs(traj.vel.v) > 1e-9) {
     const Point away = field.awayFrom({traj.start.x, traj.start.y});
     const double sign = traj.vel.v > 0 ? 1.0 : -1.0;

@@ -18,7 +18,7 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
     Candidate cand;
     cand.vel = vel;
     const Trajectory traj = simulateArc(pose, vel, c.horizon, c.dt);
-    cand.gap = clearanceAlong(traj, field, c.robot_radius);
+    cand.gap = clearanceAlong(traj, field, c.footprint);
     cand.admissible = admissible(vel, cand.gap, std::min(c.planner.acc_v, c.robot.acc_v), c.period);
     cand.heading = headingScore(traj, target);
     cand.clearance = clearanceScore(cand.gap, c.clearance_cap);

@@ -27,7 +27,7 @@ TEST(Critics, ClearancePrefersTheArcAwayFromTheWall) {
   const auto field = wallAt(0.6);
   const auto toward = simulateArc({0, 0, 0}, {0.22, 0.0}, 1.7, 0.1);
   const auto away = simulateArc({0, 0, 0}, {0.22, 1.0}, 1.7, 0.1);
-  const Clearance c_toward = clearanceAlong(toward, field, 0.105), c_away = clearanceAlong(away, field, 0.105);
+  const Clearance c_toward = clearanceAlong(toward, field, Footprint{}), c_away = clearanceAlong(away, field, Footprint{});
   EXPECT_GT(clearanceScore(c_away, 0.5), clearanceScore(c_toward, 0.5));
   EXPECT_NEAR(c_toward.min_gap, 0.6 - 0.374 - 0.105, 0.02);  // 1.7 s at 0.22 m/s ends 0.374 m ahead
 }
@@ -40,11 +40,24 @@ TEST(Critics, VelocityPrefersFaster) {
 TEST(Critics, AdmissibleOnlyWhenTheRobotCanStopBeforeContact) {
   const auto field = wallAt(0.3);
   const auto straight = simulateArc({0, 0, 0}, {0.22, 0.0}, 1.7, 0.1);
-  const Clearance c = clearanceAlong(straight, field, 0.105);
+  const Clearance c = clearanceAlong(straight, field, Footprint{});
   EXPECT_LT(c.distance_to_hit, 0.2);
   EXPECT_TRUE(admissible({0.22, 0.0}, c, 2.5, 0.2));    // 4.4 cm in the period, then brakes in 1 cm
   EXPECT_FALSE(admissible({0.22, 0.0}, c, 0.05, 0.2));  // brakes in 48 cm
   EXPECT_FALSE(admissible({0.22, 0.0}, c, 2.5, 1.0));   // a 1 s period drives 22 cm first
-  const Clearance spin = clearanceAlong(simulateArc({0, 0, 0}, {0.0, 1.0}, 1.7, 0.1), field, 0.105);
+  const Clearance spin = clearanceAlong(simulateArc({0, 0, 0}, {0.0, 1.0}, 1.7, 0.1), field, Footprint{});
   EXPECT_TRUE(admissible({0.0, 1.0}, spin, 2.5, 0.2));
+}
+
+TEST(Critics, SensorDiscSwingsWhenTurningInPlace) {
+  // Wall 0.16 m behind the centre: the body clears it, but turning brings the off-centre LiDAR within 0.13 m.
+  ObstacleField f({0, 0}, 1.5, 0.005);
+  std::vector<Point> wall;
+  for (double y = -1.4; y <= 1.4; y += 0.002) wall.push_back({-0.16, y});
+  f.addPoints(wall);
+  f.build();
+  const Footprint burger{0.105, -0.032, 0.13};
+  EXPECT_GT(gapAt({0, 0, M_PI}, f, burger), 0.0);  // LiDAR on the far side of the centre
+  EXPECT_LT(gapAt({0, 0, 0.0}, f, burger), 0.0);   // LiDAR between centre and wall: 0.128 m
+  EXPECT_GT(gapAt({0, 0, 0.0}, f, Footprint{}), 0.0);
 }

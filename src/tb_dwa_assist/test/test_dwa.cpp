@@ -57,7 +57,7 @@ TEST(Dwa, NoAdmissibleArcHitsAnObstacle) {
         s += std::hypot(p.x - prev.x, p.y - prev.y);
         prev = {p.x, p.y};
         if (s > stop) break;
-        for (const auto& q : pts) ASSERT_GT(std::hypot(p.x - q.x, p.y - q.y), cfg.robot_radius - 1e-9);
+        for (const auto& q : pts) ASSERT_GT(std::hypot(p.x - q.x, p.y - q.y), cfg.footprint.radius - 1e-9);
       }
     }
   }

@@ -45,6 +45,10 @@ class LearnerConfig:
         default="rmsprop", metadata=constraint(lambda s: s in ("rmsprop", "adam"), "'rmsprop' or 'adam'")
     )
     loss: str = field(default="mse", metadata=constraint(lambda s: s in ("mse", "huber"), "'mse' or 'huber'"))
+    # A step the DWA drove: store the executed command as the nearest action, skip it, or store the DQN's own.
+    assisted_replay: str = field(
+        default="executed", metadata=constraint(lambda s: s in ("executed", "skip", "dqn"), "executed, skip or dqn")
+    )
     double_dqn: bool = False
     dueling: bool = False
     hidden: int = field(default=64, metadata=constraint(positive, "a positive integer"))

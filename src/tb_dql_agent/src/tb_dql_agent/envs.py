@@ -4,6 +4,7 @@ node does in lockstep, so in-process and ROS training see the same numbers."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -22,12 +23,21 @@ def yaw_through_quaternion(yaw: float) -> float:
     return math.atan2(2.0 * w * z, 1.0 - 2.0 * z * z)
 
 
+@dataclass(frozen=True)
+class StepResult:
+    ranges: np.ndarray
+    pose: Pose
+    collided: bool  # the simulator reported contact (always False on a robot)
+    assisted: bool = False  # another controller (the DWA arbiter) drove this step
+    executed: tuple[float, float] | None = None  # (v, w) that was actually sent when assisted
+
+
 class Env(Protocol):
     beam_angles: np.ndarray
 
     def reset(self) -> tuple[np.ndarray, Pose]: ...
 
-    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]: ...
+    def step(self, action: int) -> StepResult: ...
 
     def set_goal(self, goal: tuple[float, float]) -> None: ...
 
@@ -53,9 +63,9 @@ class SimEnv:
         self.sim.time_ns += self.sim.period_ns  # as the node does after a reset in lockstep
         return self.sim.scan(), self._pose()
 
-    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]:
+    def step(self, action: int) -> StepResult:
         result = self.sim.step(*command(action))
-        return self.sim.scan(), self._pose(), result.collided
+        return StepResult(self.sim.scan(), self._pose(), result.collided)
 
     def set_goal(self, goal: tuple[float, float]) -> None:
         self.sim.goal = goal

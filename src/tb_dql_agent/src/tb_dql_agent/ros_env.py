@@ -16,8 +16,9 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
 from tb_dql_agent.actions import command
+from tb_dql_agent.envs import StepResult
 from tb_dql_agent.observation import ScanError
-from tb_msgs.msg import Collision
+from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
 
 Pose = tuple[float, float, float]
@@ -38,6 +39,9 @@ class RosEnv:
         goal_frame: str = "odom",
         pose_frame: str = "",
         base_frame: str = "base_footprint",
+        arbiter_state_topic: str = "",
+        drive_home_action: str = "drive_home",
+        home: tuple[float, float] = (0.0, 0.0),
         step_timeout: float = 10.0,
     ):
         self.beams, self.step_timeout, self.goal_frame = beams, step_timeout, goal_frame
@@ -53,10 +57,24 @@ class RosEnv:
         self.use_contacts = bool(collision_topic)
         if self.use_contacts:
             rospy.Subscriber(collision_topic, Collision, self._on_contact, queue_size=50, tcp_nodelay=True)
-        if reset not in ("service", "none"):
-            raise ValueError(f"~reset: expected 'service' or 'none', got {reset!r}")
+        if reset not in ("service", "drive", "none"):
+            raise ValueError(f"~reset: expected 'service', 'drive' or 'none', got {reset!r}")
         self.reset_mode = reset
-        self.reset_proxy = rospy.ServiceProxy(reset_service, Empty) if reset == "service" else None
+        # drive: the arbiter's drive-home action; the reset service (if any) stays the fallback when it fails.
+        self.reset_proxy = rospy.ServiceProxy(reset_service, Empty) if reset_service and reset != "none" else None
+        self.home = home
+        self.drive_client = None
+        if reset == "drive":
+            import actionlib
+
+            from tb_msgs.msg import DriveHomeAction
+
+            self.drive_client = actionlib.SimpleActionClient(drive_home_action, DriveHomeAction)
+        self.drive_failures = 0
+        self.arbiter_states: dict[int, ArbiterState] = {}
+        self.use_arbiter = bool(arbiter_state_topic)
+        if self.use_arbiter:
+            rospy.Subscriber(arbiter_state_topic, ArbiterState, self._on_arbiter, queue_size=50, tcp_nodelay=True)
         self.reset_service = reset_service
         self.set_goal_proxy = rospy.ServiceProxy(set_goal_service, SetGoal) if set_goal_service else None
         self._last_stamp = rospy.Time(0)
@@ -93,6 +111,13 @@ class RosEnv:
                 self.contacts.pop(next(iter(self.contacts)))
             self.cond.notify_all()
 
+    def _on_arbiter(self, msg: ArbiterState) -> None:
+        with self.cond:
+            self.arbiter_states[msg.header.stamp.to_nsec()] = msg
+            if len(self.arbiter_states) > 100:
+                self.arbiter_states.pop(next(iter(self.arbiter_states)))
+            self.cond.notify_all()
+
     # --- the Env interface -------------------------------------------------------------------------------------
     def wait_ready(self, timeout: float = 60.0) -> None:
         with self.cond:
@@ -102,7 +127,9 @@ class RosEnv:
             if self.cmd_pub.get_num_connections() > 0:
                 break
             threading.Event().wait(0.05)
-        if self.reset_proxy is not None:
+        if self.drive_client is not None and not self.drive_client.wait_for_server(rospy.Duration(timeout)):
+            raise RuntimeError("~reset is 'drive' but no drive_home action server answered (is dwa_arbiter running?)")
+        elif self.reset_proxy is not None and self.drive_client is None:
             self.reset_proxy.wait_for_service(timeout)
 
     def _observation_after(self, stamp: rospy.Time, after_step: bool = True) -> tuple[np.ndarray, Pose, bool]:
@@ -154,22 +181,50 @@ class RosEnv:
     def reset(self) -> tuple[np.ndarray, Pose]:
         with self.cond:  # the observation must come after the reset, not be the latched one from before
             stamp = max(self._last_stamp, self.scan.header.stamp)
-        if self.reset_proxy is not None:
+        if self.drive_client is not None and self._drive_home():
+            self.publish_cmd(0.0, 0.0)  # one still step: the observation the next episode starts from
+        elif self.reset_proxy is not None:
             self.reset_proxy()
         else:
             self.publish_cmd(0.0, 0.0)
         ranges, pose, _ = self._observation_after(stamp, after_step=False)
         return ranges, pose
 
+    def _drive_home(self) -> bool:
+        from geometry_msgs.msg import Pose2D
+
+        from tb_msgs.msg import DriveHomeGoal
+
+        self.drive_client.send_goal(DriveHomeGoal(target=Pose2D(self.home[0], self.home[1], 0.0)))
+        for _ in range(6000):  # wall time, 10 min: in lockstep the action is as fast as the simulator
+            if self.drive_client.wait_for_result(rospy.Duration(0.1)) or rospy.is_shutdown():
+                break
+            threading.Event().wait(0.01)
+        result = self.drive_client.get_result()
+        if result is not None and result.success:
+            return True
+        self.drive_failures += 1
+        outcome = result.outcome if result is not None else "no result"
+        rospy.logwarn(f"drive home failed ({outcome}); " + ("teleporting" if self.reset_proxy else "starting here"))
+        return False
+
     def publish_cmd(self, v: float, w: float) -> None:
         msg = Twist()
         msg.linear.x, msg.angular.z = v, w
         self.cmd_pub.publish(msg)
 
-    def step(self, action: int) -> tuple[np.ndarray, Pose, bool]:
+    def step(self, action: int) -> StepResult:
         stamp = self._last_stamp
         self.publish_cmd(*command(action))
-        return self._observation_after(stamp)
+        ranges, pose, collided = self._observation_after(stamp)
+        if not self.use_arbiter:
+            return StepResult(ranges, pose, collided)
+        with self.cond:  # the arbiter stamps its decision with the time of the scan the command answered
+            self.cond.wait_for(lambda: any(k >= stamp.to_nsec() for k in self.arbiter_states), 1.0)
+            state = next((m for k, m in self.arbiter_states.items() if k >= stamp.to_nsec()), None)
+        if state is None or state.controller == "dqn":
+            return StepResult(ranges, pose, collided)
+        return StepResult(ranges, pose, collided, True, (state.cmd.linear.x, state.cmd.angular.z))
 
     def set_goal(self, goal: tuple[float, float]) -> None:
         msg = PoseStamped()

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from tb_dql_agent.actions import N_ACTIONS
+from tb_dql_agent.actions import ANGULAR, N_ACTIONS
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
@@ -48,6 +48,7 @@ class EpisodeMetrics:
     env_steps: int
     method: str
     seed: int
+    assisted_steps: int = 0  # steps another controller drove (DWA arbiter)
 
 
 FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
@@ -99,15 +100,15 @@ class Trainer:
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
         self.env.set_goal(self.task.goal)
         self.violations.reset()
-        goals = violations = steps = 0
+        goals = violations = steps = assisted = 0
         assigned = 1
         episode_return = 0.0
         loss_sum, updates = torch.zeros(()), 0
         continues = False
         while True:
             action = self.agent.act(obs, eps, self.rng)
-            ranges, pose, collided = self.env.step(action)
-            next_obs, outcome = self.task.step(action, ranges, pose, collided, self.rng)
+            step = self.env.step(action)
+            next_obs, outcome = self.task.step(action, step.ranges, step.pose, step.collided, self.rng)
             next_obs = next_obs.copy()
             violated = self.violations.step(action)
             violations += violated
@@ -118,10 +119,17 @@ class Trainer:
                 goals += 1
                 assigned += 1
                 self.env.set_goal(self.task.goal)
+            stored = action
+            if step.assisted:
+                assisted += 1
+                stored = self._assisted_action(action, step.executed)
             if self.learn:
-                # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
-                self.replay.add(obs, action, reward, next_obs, outcome.collision, continues)
-                continues = True
+                if stored is None:
+                    continues = False  # the skipped step breaks the chain of shared observations
+                else:
+                    # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
+                    self.replay.add(obs, stored, reward, next_obs, outcome.collision, continues)
+                    continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
                     loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
                     updates += 1
@@ -154,9 +162,19 @@ class Trainer:
             env_steps=self.env_steps,
             method=cfg.exploration.method,
             seed=cfg.run.seed,
+            assisted_steps=assisted,
         )
         self.metrics.append(m)
         return m
+
+    def _assisted_action(self, chosen: int, executed: tuple[float, float] | None) -> int | None:
+        """What replay learns from a step the DWA drove (learner.assisted_replay, docs/method.md)."""
+        mode = self.config.learner.assisted_replay
+        if mode == "skip":
+            return None
+        if mode == "dqn" or executed is None:
+            return chosen
+        return int(np.argmin([abs(executed[1] - w) for w in ANGULAR]))  # all actions share v: nearest turn rate
 
     # --- checkpoints ---------------------------------------------------------------------------------------------
     def state_dict(self, with_replay: bool) -> dict:

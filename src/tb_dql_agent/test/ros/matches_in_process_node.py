@@ -62,6 +62,7 @@ class TestRosMatchesInProcess(unittest.TestCase):
                     self.assertEqual(got, str(value), f"episode {local.episode}: {key}")
         self.assertEqual(last[-1].total_goals, trainer.metrics[-1].total_goals)
         self.assertGreater(sum(m.steps for m in trainer.metrics), 4 * 10)
+        self.assertFalse(math.isnan(trainer.metrics[-1].loss), "the agent learned nothing")
 
 
 if __name__ == "__main__":

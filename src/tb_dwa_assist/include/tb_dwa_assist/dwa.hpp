@@ -18,7 +18,7 @@ struct DwaConfig {
   int v_samples = 20;
   int w_samples = 40;
   double c1 = 1.0, c2 = 2.0, c3 = 0.2, c4 = 0.2;    // eq. 3 weights; c2..c4 are Fox et al.'s alpha, beta, gamma
-  double robot_radius = 0.105;
+  Footprint footprint;                              // body disc (+ optional sensor disc)
   double clearance_cap = 0.3;                       // gaps above this score the same (m)
   double min_turn = 0.2;                            // |w| below this at v = 0 counts as standing still (rad/s)
 };

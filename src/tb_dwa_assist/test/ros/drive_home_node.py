@@ -9,6 +9,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Pose2D
 from nav_msgs.msg import Odometry
+
 from tb_msgs.msg import DriveHomeAction, DriveHomeGoal
 from tb_msgs.srv import Teleport
 

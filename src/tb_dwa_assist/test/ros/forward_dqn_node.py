@@ -8,6 +8,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from sensor_msgs.msg import LaserScan
+
 from tb_msgs.msg import ArbiterState, Collision
 
 

@@ -55,13 +55,17 @@ class Arbiter {
     pnh.param("c2", c.c2, c.c2);
     pnh.param("c3", c.c3, c.c3);
     pnh.param("c4", c.c4, c.c4);
-    pnh.param("robot_radius", c.robot_radius, c.robot_radius);
+    pnh.param("robot_radius", c.footprint.radius, c.footprint.radius);
+    // The DQN ends an episode when a scan range drops below its collision distance, measured from the LiDAR 3.2 cm
+    // behind the centre: keep that disc clear too, not just the body.
+    pnh.param("sensor_x", c.footprint.sensor_x, -0.032);
+    pnh.param("sensor_clearance", c.footprint.sensor_radius, 0.135);
     pnh.param("clearance_cap", c.clearance_cap, c.clearance_cap);
     planner_.emplace(c);
     pnh.param("takeover_distance", takeover_, 0.17);
     pnh.param("sensor_timeout", sensor_timeout_, 0.5);
     pnh.param("lookahead", lookahead_, 0.4);
-    pnh.param("inflation", inflation_, c.robot_radius + 0.02);
+    pnh.param("inflation", inflation_, c.footprint.radius + 0.035);
     pnh.param("local_radius", local_radius_, 0.8);
     pnh.param("local_resolution", local_resolution_, 0.01);
     pnh.param("occupied_threshold", occupied_threshold_, 65);
@@ -150,19 +154,20 @@ class Arbiter {
   void onDqn(const geometry_msgs::Twist& dqn) {
     if (action_.isActive()) return;  // driving home: the DQN is not in charge
     if (sync_to_clock_) {
-      // Lockstep: the DQN answered the scan stamped "now"; decide on that scan, not on the one before it.
+      // Lockstep: each command answers one new scan. Decide on that scan (and the odometry of the same instant),
+      // never on the one the previous decision used: topics arrive on separate connections, in any order.
       std::unique_lock<std::mutex> lock(mutex_);
-      const ros::Time now = ros::Time::now();
-      scan_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
-        return scan_ && scan_->header.stamp >= now && odom_ && odom_->header.stamp >= now;
+      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
+        return scan_ && scan_->header.stamp > used_scan_ && odom_ && odom_->header.stamp >= scan_->header.stamp;
       });
     }
     tb_msgs::ArbiterState state;
     state.dqn_cmd = dqn;
     geometry_msgs::Twist out;
     std::string why;
-    std::optional<tb::Pose2D> pose = robotPose(&why);
+    std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
     std::lock_guard<std::mutex> lock(mutex_);
+    if (scan_) used_scan_ = scan_->header.stamp;
     const double closest = closestObstacle();
     state.closest_obstacle = closest;
     if (!finite(dqn)) {
@@ -173,7 +178,7 @@ class Arbiter {
       state.controller = "stop";
       state.reason = why;
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", why.c_str());
-    } else if (closest <= takeover_) {
+    } else if (closest <= takeover_ + 1e-6) {  // the scan is float32: 0.17 must count as 0.17
       if (last_controller_ != "dwa") ++takeovers_;
       state.controller = "dwa";
       state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(takeover_);
@@ -211,9 +216,20 @@ class Arbiter {
     return true;
   }
 
-  std::optional<tb::Pose2D> robotPose(std::string* why) {
+  ros::Time scanStamp() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return scan_ ? scan_->header.stamp : ros::Time(0);
+  }
+
+  // The robot in the map frame at `at` (the scan's time), waiting a little in wall time for tf to catch up: in
+  // lockstep sim time stands still, so tf's own timeouts would never expire. Falls back to the latest transform.
+  std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
     try {
-      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0));
+      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at); ++i) {
+        ros::WallDuration(0.005).sleep();
+      }
+      if (!at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at)) at = ros::Time(0);
+      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, at);
       if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
         *why = "tf " + map_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
         return std::nullopt;
@@ -243,11 +259,13 @@ class Arbiter {
   geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller) {
     const tb::Point final_target = target;
     const double t_now = ros::Time::now().toSec();
+    tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
+    field.addMap(map_);
+    field.addPoints(scanPoints(pose));
+    field.build();
     if (t_now < recovery_until_) {  // keep turning toward free space for a while once stuck
       *controller = "recovery";
-      geometry_msgs::Twist out;
-      out.angular.z = recovery_w_;
-      return out;
+      return safeTurn(pose, field, recovery_w_);
     }
     if (!map_.empty()) {
       if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
@@ -257,10 +275,6 @@ class Arbiter {
       }
       if (path_) target = tb::lookaheadPoint(*path_, {pose.x, pose.y}, lookahead_, &inflated_, inflation_ + 0.03);
     }
-    tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
-    field.addMap(map_);
-    field.addPoints(scanPoints(pose));
-    field.build();
     const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
     const tb::DwaResult r = planner_->plan(pose, current, target, field);
     geometry_msgs::Twist out;
@@ -271,17 +285,34 @@ class Arbiter {
       std::vector<double> ranges(s.ranges.begin(), s.ranges.end());
       const tb::Velocity rec = tb::recoveryCommand(ranges.data(), int(ranges.size()), s.angle_min, s.angle_increment,
                                                    recovery_turn_);
-      out.angular.z = rec.w;
       *controller = "recovery";
       if (stuck) {
         stuck_.reset();
         recovery_until_ = t_now + recovery_time_;
         recovery_w_ = rec.w;
       }
-      return out;
+      return safeTurn(pose, field, rec.w);
     }
     out.linear.x = r.cmd.v;
     out.angular.z = r.cmd.w;
+    return out;
+  }
+
+  // Turning in place swings the off-centre LiDAR: turn the preferred way if that keeps the footprint clear over one
+  // period, else the other way, else stay still.
+  geometry_msgs::Twist safeTurn(const tb::Pose2D& pose, const tb::ObstacleField& field, double w) const {
+    geometry_msgs::Twist out;
+    const tb::Footprint& fp = planner_->config().footprint;
+    const double now_gap = tb::gapAt(pose, field, fp);
+    for (double sign : {1.0, -1.0}) {
+      const double turn = sign * w;
+      const tb::Pose2D next{pose.x, pose.y, pose.yaw + turn * planner_->config().period};
+      const double gap = tb::gapAt(next, field, fp);
+      if (gap > 0.0 || gap >= now_gap) {
+        out.angular.z = turn;
+        return out;
+      }
+    }
     return out;
   }
 
@@ -312,8 +343,9 @@ class Arbiter {
     const ros::WallTime wall_start = ros::WallTime::now();
     while (ros::ok()) {
       std::string why;
-      const std::optional<tb::Pose2D> pose = robotPose(&why);
+      const std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
       std::unique_lock<std::mutex> lock(mutex_);
+      if (scan_) used_scan_ = scan_->header.stamp;
       tb_msgs::ArbiterState state;
       state.controller = "drive_home";
       state.closest_obstacle = closestObstacle();
@@ -367,6 +399,7 @@ class Arbiter {
   std::vector<float> clearance_;
   double path_clearance_ = 0.35;
   sensor_msgs::LaserScanConstPtr scan_;
+  ros::Time used_scan_;  // stamp of the scan the last decision was made on
   nav_msgs::OdometryConstPtr odom_;
   std::optional<tb::Point> goal_;
   std::optional<std::vector<tb::Point>> path_;
