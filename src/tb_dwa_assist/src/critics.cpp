@@ -51,7 +51,9 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, con
 
 double clearanceScore(const Clearance& c, double cap) { return std::clamp(c.min_gap, 0.0, cap) / cap; }
 
-double velocityScore(const Velocity& vel, double max_v) { return max_v > 0 ? std::clamp(vel.v / max_v, 0.0, 1.0) : 0.0; }
+double velocityScore(const Velocity& vel, double max_v) {
+  return max_v > 0 ? std::clamp(vel.v / max_v, 0.0, 1.0) : 0.0;
+}
 
 bool admissible(const Velocity& vel, const Clearance& c, double acc_v, double period) {
   if (c.distance_to_hit >= 1e9) return true;

@@ -40,8 +40,7 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
   for (size_t i = 0; i < result.candidates.size(); ++i) {
     auto& cand = result.candidates[i];
     if (!cand.admissible) continue;
-    cand.score =
-        c.c1 * (c.c2 * norm(cand.heading, 0) + c.c3 * norm(cand.clearance, 1) + c.c4 * norm(cand.velocity, 2));
+    cand.score = c.c1 * (c.c2 * norm(cand.heading, 0) + c.c3 * norm(cand.clearance, 1) + c.c4 * norm(cand.velocity, 2));
     if (cand.score > best) {
       best = cand.score;
       result.best = static_cast<int>(i);

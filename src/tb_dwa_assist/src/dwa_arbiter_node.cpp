@@ -42,7 +42,9 @@ bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) &&
 class Arbiter {
  public:
   Arbiter(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-      : tf_listener_(tf_buffer_), action_(nh, "drive_home", [this](const tb_msgs::DriveHomeGoalConstPtr& g) { driveHome(g); }, false) {
+      : tf_listener_(tf_buffer_),
+        action_(
+            nh, "drive_home", [this](const tb_msgs::DriveHomeGoalConstPtr& g) { driveHome(g); }, false) {
     tb::DwaConfig c;
     c.planner = readLimits(pnh, "planner", c.planner);
     c.robot = readLimits(pnh, "robot", c.robot);
@@ -105,10 +107,11 @@ class Arbiter {
   void onMap(const nav_msgs::OccupancyGridConstPtr& m) {
     try {
       const auto& o = m->info.origin;
-      if (std::abs(tf2::getYaw(o.orientation)) > 1e-6) throw std::invalid_argument("map: rotated origins are not supported");
-      tb::Grid grid = tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height),
-                                              m->info.resolution, {o.position.x, o.position.y}, m->data,
-                                              occupied_threshold_, unknown_);
+      if (std::abs(tf2::getYaw(o.orientation)) > 1e-6)
+        throw std::invalid_argument("map: rotated origins are not supported");
+      tb::Grid grid =
+          tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height), m->info.resolution,
+                                  {o.position.x, o.position.y}, m->data, occupied_threshold_, unknown_);
       std::lock_guard<std::mutex> lock(mutex_);
       map_ = grid;
       inflated_ = grid.inflated(inflation_);
@@ -271,7 +274,8 @@ class Arbiter {
       if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
         path_ = tb::planPath(inflated_, {pose.x, pose.y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0});
         path_goal_ = target;
-        if (!path_) ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
+        if (!path_)
+          ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
       }
       if (path_) target = tb::lookaheadPoint(*path_, {pose.x, pose.y}, lookahead_, &inflated_, inflation_ + 0.03);
     }
@@ -283,8 +287,8 @@ class Arbiter {
     if (!r.found || stuck) {
       const auto& s = *scan_;
       std::vector<double> ranges(s.ranges.begin(), s.ranges.end());
-      const tb::Velocity rec = tb::recoveryCommand(ranges.data(), int(ranges.size()), s.angle_min, s.angle_increment,
-                                                   recovery_turn_);
+      const tb::Velocity rec =
+          tb::recoveryCommand(ranges.data(), int(ranges.size()), s.angle_min, s.angle_increment, recovery_turn_);
       *controller = "recovery";
       if (stuck) {
         stuck_.reset();
@@ -354,8 +358,10 @@ class Arbiter {
       const double remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
       result.distance = remaining;
       std::string outcome;
-      if (action_.isPreemptRequested()) outcome = "preempted";
-      else if (fresh && remaining <= tolerance) outcome = "reached";
+      if (action_.isPreemptRequested())
+        outcome = "preempted";
+      else if (fresh && remaining <= tolerance)
+        outcome = "reached";
       else if ((ros::Time::now() - start).toSec() > timeout || ros::WallTime::now() - wall_start > wall_limit)
         outcome = fresh ? "timeout" : "no_sensors";
       if (!outcome.empty()) {
@@ -363,9 +369,12 @@ class Arbiter {
         lock.unlock();
         result.success = outcome == "reached";
         result.outcome = outcome;
-        if (outcome == "preempted") action_.setPreempted(result);
-        else if (result.success) action_.setSucceeded(result);
-        else action_.setAborted(result, outcome);
+        if (outcome == "preempted")
+          action_.setPreempted(result);
+        else if (result.success)
+          action_.setSucceeded(result);
+        else
+          action_.setAborted(result, outcome);
         return;
       }
       if (fresh) {
@@ -382,8 +391,7 @@ class Arbiter {
       fb.controller = state.reason;
       action_.publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
-      scan_cv_.wait_for(lock, std::chrono::milliseconds(500),
-                        [&] { return scan_ && scan_->header.stamp > last_scan; });
+      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return scan_ && scan_->header.stamp > last_scan; });
     }
   }
 

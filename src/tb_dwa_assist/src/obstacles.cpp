@@ -5,8 +5,9 @@
 namespace tb_dwa_assist {
 
 ObstacleField::ObstacleField(Point centre, double radius, double resolution)
-    : grid_(static_cast<int>(std::ceil(2.0 * radius / resolution)), static_cast<int>(std::ceil(2.0 * radius / resolution)),
-            resolution, Point{centre.x - radius, centre.y - radius}),
+    : grid_(static_cast<int>(std::ceil(2.0 * radius / resolution)),
+            static_cast<int>(std::ceil(2.0 * radius / resolution)), resolution,
+            Point{centre.x - radius, centre.y - radius}),
       radius_(radius) {}
 
 void ObstacleField::addMap(const Grid& map) {

@@ -12,8 +12,8 @@ Window dynamicWindow(const Velocity& current, const Limits& planner, const Limit
   // A current velocity outside the limits (the DQN turns at 1.5 rad/s, the planner allows 1.0) is clamped first,
   // so the window is never empty.
   const double v = std::clamp(current.v, v_min, v_max), w = std::clamp(current.w, -w_max, w_max);
-  return {std::max(v_min, v - acc_v * period), std::min(v_max, v + acc_v * period), std::max(-w_max, w - acc_w * period),
-          std::min(w_max, w + acc_w * period)};
+  return {std::max(v_min, v - acc_v * period), std::min(v_max, v + acc_v * period),
+          std::max(-w_max, w - acc_w * period), std::min(w_max, w + acc_w * period)};
 }
 
 std::vector<Velocity> sampleWindow(const Window& win, int n_v, int n_w) {

@@ -27,7 +27,8 @@ TEST(Critics, ClearancePrefersTheArcAwayFromTheWall) {
   const auto field = wallAt(0.6);
   const auto toward = simulateArc({0, 0, 0}, {0.22, 0.0}, 1.7, 0.1);
   const auto away = simulateArc({0, 0, 0}, {0.22, 1.0}, 1.7, 0.1);
-  const Clearance c_toward = clearanceAlong(toward, field, Footprint{}), c_away = clearanceAlong(away, field, Footprint{});
+  const Clearance c_toward = clearanceAlong(toward, field, Footprint{}),
+                  c_away = clearanceAlong(away, field, Footprint{});
   EXPECT_GT(clearanceScore(c_away, 0.5), clearanceScore(c_toward, 0.5));
   EXPECT_NEAR(c_toward.min_gap, 0.6 - 0.374 - 0.105, 0.02);  // 1.7 s at 0.22 m/s ends 0.374 m ahead
 }

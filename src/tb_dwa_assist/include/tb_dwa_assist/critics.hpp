@@ -22,8 +22,8 @@ struct Footprint {
 double gapAt(const Pose2D& pose, const ObstacleField& field, const Footprint& fp);
 
 struct Clearance {
-  double min_gap = 0.0;            // smallest gap between the robot disc and an obstacle along the arc (m)
-  double distance_to_hit = 1e9;    // arc length driven before the first contact (m); 1e9 when none
+  double min_gap = 0.0;          // smallest gap between the robot disc and an obstacle along the arc (m)
+  double distance_to_hit = 1e9;  // arc length driven before the first contact (m); 1e9 when none
 };
 
 Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint);

@@ -10,17 +10,17 @@
 namespace tb_dwa_assist {
 
 struct DwaConfig {
-  Limits planner;                                   // paper Table 2
-  Limits robot{0.0, 0.22, 2.84, 2.5, 3.2};          // TurtleBot3 Burger
-  double period = 0.2;                              // control period (s): one DQN step
-  double horizon = 1.7;                             // arc simulation time (s)
-  double dt = 0.1;                                  // arc sampling step (s)
+  Limits planner;                           // paper Table 2
+  Limits robot{0.0, 0.22, 2.84, 2.5, 3.2};  // TurtleBot3 Burger
+  double period = 0.2;                      // control period (s): one DQN step
+  double horizon = 1.7;                     // arc simulation time (s)
+  double dt = 0.1;                          // arc sampling step (s)
   int v_samples = 20;
   int w_samples = 40;
-  double c1 = 1.0, c2 = 2.0, c3 = 0.2, c4 = 0.2;    // eq. 3 weights; c2..c4 are Fox et al.'s alpha, beta, gamma
-  Footprint footprint;                              // body disc (+ optional sensor disc)
-  double clearance_cap = 0.3;                       // gaps above this score the same (m)
-  double min_turn = 0.2;                            // |w| below this at v = 0 counts as standing still (rad/s)
+  double c1 = 1.0, c2 = 2.0, c3 = 0.2, c4 = 0.2;  // eq. 3 weights; c2..c4 are Fox et al.'s alpha, beta, gamma
+  Footprint footprint;                            // body disc (+ optional sensor disc)
+  double clearance_cap = 0.3;                     // gaps above this score the same (m)
+  double min_turn = 0.2;                          // |w| below this at v = 0 counts as standing still (rad/s)
 };
 
 struct Candidate {
@@ -31,8 +31,8 @@ struct Candidate {
 };
 
 struct DwaResult {
-  bool found = false;        // false: no admissible arc (the caller stops or recovers)
-  Velocity cmd;              // best admissible command
+  bool found = false;  // false: no admissible arc (the caller stops or recovers)
+  Velocity cmd;        // best admissible command
   std::vector<Candidate> candidates;
   int best = -1;
 };

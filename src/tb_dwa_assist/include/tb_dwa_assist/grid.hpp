@@ -39,7 +39,8 @@ class Grid {
 
   // Every cell within `radius` of an occupied cell becomes occupied (the robot disc shrunk to a point).
   Grid inflated(double radius) const;
-  // Distance (m) from each cell centre to the closest occupied cell centre (exact Euclidean, Felzenszwalb-Huttenlocher).
+  // Distance (m) from each cell centre to the closest occupied cell centre (exact Euclidean,
+  // Felzenszwalb-Huttenlocher).
   std::vector<float> distanceField() const;
 
  private:

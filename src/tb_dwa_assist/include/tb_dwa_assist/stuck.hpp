@@ -7,7 +7,8 @@ namespace tb_dwa_assist {
 
 class StuckDetector {
  public:
-  StuckDetector(double window_s = 3.0, double min_progress_m = 0.05) : window_(window_s), min_progress_(min_progress_m) {}
+  StuckDetector(double window_s = 3.0, double min_progress_m = 0.05)
+      : window_(window_s), min_progress_(min_progress_m) {}
 
   // Feed the distance to the target at time t (s); true once it has not improved by min_progress for window_s.
   bool update(double t, double distance_to_target);

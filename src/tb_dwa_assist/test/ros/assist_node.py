@@ -6,6 +6,7 @@ import unittest
 
 import rospy
 import rostest
+
 from tb_msgs.msg import ArbiterState, EpisodeMetrics
 
 
