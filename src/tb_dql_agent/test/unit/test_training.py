@@ -143,3 +143,10 @@ def test_cli_reports_bad_config(tmp_path, capsys):
 
 def test_small_config_helper_matches_file():
     assert small_config().learner.batch_size == 64
+
+
+@pytest.mark.parametrize("mode,expected", [("executed", 4), ("dqn", 2), ("skip", None)])
+def test_assisted_steps_in_replay(make_trainer, mode, expected):
+    trainer = make_trainer(learner={"assisted_replay": mode})
+    # The DWA turned right at 1.2 rad/s where the DQN chose straight: nearest action is -1.5 rad/s (index 4).
+    assert trainer._assisted_action(2, (0.1, -1.2)) == expected
