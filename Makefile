@@ -37,6 +37,7 @@ test-core:
 
 bench: build
 	@$(ENV) && for b in src/*/bench/*.py; do echo "== $$b"; python $$b; done
+	@echo "== bench_dwa" && $(ROOT)/devel/lib/tb_dwa_assist/bench_dwa
 
 clean:
 	rm -rf build devel install build.log test-ros.log

@@ -30,6 +30,14 @@ def run_one(config_path: str, sim_config_path: str, method: str, seed: int, epis
     return f"{method} seed {seed}: {steps} steps in {time.monotonic() - started:.0f} s"
 
 
+def _complete(path: Path, episodes: int) -> bool:
+    """A finished run is left alone, so the command can be run again to finish what an interruption left."""
+    try:
+        return len(read_metrics(path)["episode"]) >= episodes
+    except (OSError, ValueError):
+        return False
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--out", default="runs/fig4", help="one sub-directory per method and seed")
@@ -44,10 +52,11 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     runs = [(m, s) for s in range(args.seeds) for m in args.methods]
     if not args.plot_only:
+        todo = [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
             futures = [
                 pool.submit(run_one, args.config, args.sim_config, m, s, args.episodes, str(out / f"{m}_s{s}"))
-                for m, s in runs
+                for m, s in todo
             ]
             for f in as_completed(futures):
                 print(f.result(), flush=True)

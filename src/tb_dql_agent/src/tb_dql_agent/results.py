@@ -66,6 +66,10 @@ def plot_fig4(runs: dict[str, list[dict[str, np.ndarray]]], out: Path, smooth_wi
     for ax, (key, title, window) in zip(axes.flat, panels, strict=True):
         for method, method_runs in runs.items():
             mean, lo, hi = mean_ci([smooth(r[key], window) for r in method_runs])
+            # Every panel's quantity is non-negative, and goal rate and ε are at most 1: clip the interval there.
+            lo = np.maximum(lo, 0.0)
+            if key in ("goal_rate", "epsilon"):
+                hi = np.minimum(hi, 1.0)
             x = np.arange(1, len(mean) + 1)
             color = COLORS.get(method)
             ax.plot(x, mean, color=color, label=f"{LABELS.get(method, method)} (n={len(method_runs)})")

@@ -10,6 +10,7 @@ import rostest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import LaserScan
+
 from tb_msgs.msg import ArbiterState
 
 
