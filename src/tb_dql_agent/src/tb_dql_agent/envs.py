@@ -3,14 +3,15 @@ node does in lockstep, so in-process and ROS training see the same numbers."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Protocol
 
 import numpy as np
 
 from tb_dql_agent.actions import command
 from tb_stage_sim.config import SimConfig
+from tb_stage_sim.kinematics import quaternion_from_yaw, yaw_from_quaternion
 from tb_stage_sim.simulator import Simulator
 from tb_stage_sim.world import World
 
@@ -18,9 +19,9 @@ Pose = tuple[float, float, float]
 
 
 def yaw_through_quaternion(yaw: float) -> float:
-    """The yaw a subscriber recovers from the quaternion a node publishes (keeps both paths bit-identical)."""
-    z, w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
-    return math.atan2(2.0 * w * z, 1.0 - 2.0 * z * z)
+    """The yaw a subscriber recovers from the quaternion the node publishes (keeps both paths bit-identical)."""
+    x, y, z, w = quaternion_from_yaw(yaw)
+    return yaw_from_quaternion(SimpleNamespace(x=x, y=y, z=z, w=w))
 
 
 @dataclass(frozen=True)

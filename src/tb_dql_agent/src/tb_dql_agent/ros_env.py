@@ -20,12 +20,9 @@ from tb_dql_agent.envs import StepResult
 from tb_dql_agent.observation import ScanError
 from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
+from tb_stage_sim.kinematics import yaw_from_quaternion as yaw_of
 
 Pose = tuple[float, float, float]
-
-
-def yaw_of(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class RosEnv:

@@ -48,3 +48,13 @@ def check_command(v: float, w: float, max_linear: float, max_angular: float) -> 
             f"(|v| <= {max_linear}, |w| <= {max_angular}): ({cv:.3f}, {cw:.3f})",
         )
     return CommandCheck(v, w, "")
+
+
+def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
+    """(x, y, z, w) of a rotation about z, as the simulator publishes it."""
+    return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+
+
+def yaw_from_quaternion(q) -> float:
+    """Yaw of anything with x, y, z, w attributes (geometry_msgs/Quaternion, or the tuple's names)."""
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
