@@ -377,6 +377,16 @@ class Arbiter {
           action_.setAborted(result, outcome);
         return;
       }
+      if (fresh && !map_.empty() &&
+          !tb::planPath(inflated_, {pose->x, pose->y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0})) {
+        publish(out, state);  // unreachable (walled off or outside the map): stop and say so
+        lock.unlock();
+        ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
+        result.success = false;
+        result.outcome = "no_path";
+        action_.setAborted(result, "no_path");
+        return;
+      }
       if (fresh) {
         std::string controller = "drive_home";
         out = dwaCommand(*pose, target, &controller);

@@ -18,7 +18,8 @@ POSES = [(2.6, 1.9, 0.0), (1.6, 0.2, math.pi), (0.3, 1.8, -1.0), (2.9, 0.1, 1.5)
 
 class TestDriveHome(unittest.TestCase):
     def test_from_five_poses(self) -> None:
-        rospy.init_node("test_drive_home")
+        if not rospy.core.is_initialized():
+            rospy.init_node("test_drive_home")
         rospy.wait_for_service("/stage_sim/teleport", 30.0)
         teleport = rospy.ServiceProxy("/stage_sim/teleport", Teleport)
         client = actionlib.SimpleActionClient("drive_home", DriveHomeAction)
@@ -32,6 +33,15 @@ class TestDriveHome(unittest.TestCase):
             truth = rospy.wait_for_message("/stage_sim/ground_truth", Odometry, timeout=10.0).pose.pose.position
             self.assertTrue(result.success, f"from ({x}, {y}): {result.outcome}, {result.distance:.2f} m left")
             self.assertLess(math.hypot(truth.x, truth.y), 0.15, f"from ({x}, {y}) ended at ({truth.x}, {truth.y})")
+
+    def test_unreachable_target_is_refused(self) -> None:
+        if not rospy.core.is_initialized():
+            rospy.init_node("test_drive_home")
+        client = actionlib.SimpleActionClient("drive_home", DriveHomeAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30.0)))
+        client.send_goal(DriveHomeGoal(target=Pose2D(9.0, 9.0, 0.0), tolerance=0.1, timeout=30.0))
+        self.assertTrue(self._wait(client), "no result")
+        self.assertEqual(client.get_result().outcome, "no_path")
 
     def _wait(self, client) -> bool:
         import threading
