@@ -36,8 +36,13 @@ std::optional<std::vector<Point>> planPath(const Grid& grid, Point start_w, Poin
         if (dx == 0 && dy == 0) continue;
         const Cell n{c.x + dx, c.y + dy};
         if (!grid.inside(n)) continue;
-        // From a blocked start, moves through blocked cells are allowed until free space is reached.
-        const bool leaving = start_blocked && grid.occupied(c);
+        // A robot close to a wall starts in inflated space: from there it may only climb out, into cells at least as
+        // far from the wall (by the raw map's clearance), never into the wall itself.
+        bool leaving = false;
+        if (start_blocked && grid.occupied(c) && cost.clearance) {
+          const float here = (*cost.clearance)[cur], there = (*cost.clearance)[id(n)];
+          leaving = there > 0.0f && there >= here - 1e-6f;
+        }
         if (grid.occupied(n) && !leaving) continue;
         if (dx != 0 && dy != 0 && (grid.occupied({c.x + dx, c.y}) || grid.occupied({c.x, c.y + dy})) && !leaving) {
           continue;  // no corner cutting between two blocked cells

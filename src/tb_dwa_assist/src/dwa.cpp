@@ -2,8 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace tb_dwa_assist {
+
+DwaPlanner::DwaPlanner(DwaConfig config) : config_(config) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("dwa: " + what);
+  };
+  require(config.v_samples >= 1 && config.w_samples >= 1, "v_samples and w_samples must be >= 1");
+  require(config.clearance_cap > 0.0, "clearance_cap must be > 0, got " + std::to_string(config.clearance_cap));
+  require(config.period > 0.0 && config.horizon > 0.0 && config.dt > 0.0, "period, horizon and dt must be > 0");
+  require(config.planner.acc_v > 0.0 && config.robot.acc_v > 0.0, "acc_v must be > 0");
+  require(config.footprint.radius > 0.0, "robot_radius must be > 0");
+}
 
 DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Point& target,
                            const ObstacleField& field) const {

@@ -13,8 +13,10 @@
 #include <tf2/utils.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -62,6 +64,7 @@ class Arbiter {
     // behind the centre: keep that disc clear too, not just the body.
     pnh.param("sensor_x", c.footprint.sensor_x, -0.032);
     pnh.param("sensor_clearance", c.footprint.sensor_radius, 0.135);
+    sensor_x_ = c.footprint.sensor_x;
     pnh.param("clearance_cap", c.clearance_cap, c.clearance_cap);
     planner_.emplace(c);
     pnh.param("takeover_distance", takeover_, 0.17);
@@ -102,6 +105,8 @@ class Arbiter {
     action_.start();
   }
 
+  ~Arbiter() { action_.shutdown(); }  // join the drive-home thread before the state it uses goes away
+
  private:
   // --- inputs ---------------------------------------------------------------------------------------------------
   void onMap(const nav_msgs::OccupancyGridConstPtr& m) {
@@ -112,10 +117,13 @@ class Arbiter {
       tb::Grid grid =
           tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height), m->info.resolution,
                                   {o.position.x, o.position.y}, m->data, occupied_threshold_, unknown_);
+      tb::Grid inflated = grid.inflated(inflation_);
+      std::vector<float> clearance = grid.distanceField();
       std::lock_guard<std::mutex> lock(mutex_);
-      map_ = grid;
-      inflated_ = grid.inflated(inflation_);
-      clearance_ = grid.distanceField();
+      map_ = std::move(grid);
+      inflated_ = std::move(inflated);
+      clearance_ = std::move(clearance);
+      path_.reset();
       ROS_INFO("dwa_arbiter: map %ux%u at %.3f m", m->info.width, m->info.height, m->info.resolution);
     } catch (const std::invalid_argument& e) {
       ROS_ERROR("dwa_arbiter: /map rejected: %s (keeping the previous map)", e.what());
@@ -143,7 +151,14 @@ class Arbiter {
   void onGoal(const geometry_msgs::PoseStampedConstPtr& g) {
     geometry_msgs::PoseStamped in_map;
     try {
-      in_map = tf_buffer_.transform(*g, map_frame_, ros::Duration(0.2));
+      // Wall-time polling: in lockstep sim time stands still, so tf's own timeout would never expire.
+      geometry_msgs::PoseStamped at_latest = *g;
+      for (int i = 0; i < 20 && !tf_buffer_.canTransform(map_frame_, g->header.frame_id, g->header.stamp); ++i) {
+        ros::WallDuration(0.005).sleep();
+      }
+      if (!tf_buffer_.canTransform(map_frame_, g->header.frame_id, g->header.stamp))
+        at_latest.header.stamp = ros::Time(0);
+      in_map = tf_buffer_.transform(at_latest, map_frame_);
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /goal in '%s' not usable in '%s': %s", g->header.frame_id.c_str(),
                         map_frame_.c_str(), e.what());
@@ -155,7 +170,7 @@ class Arbiter {
   }
 
   void onDqn(const geometry_msgs::Twist& dqn) {
-    if (action_.isActive()) return;  // driving home: the DQN is not in charge
+    if (driving_home_) return;  // the DQN is not in charge while driving home
     if (sync_to_clock_) {
       // Lockstep: each command answers one new scan. Decide on that scan (and the odometry of the same instant),
       // never on the one the previous decision used: topics arrive on separate connections, in any order.
@@ -170,7 +185,9 @@ class Arbiter {
     std::string why;
     std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
     std::lock_guard<std::mutex> lock(mutex_);
+    if (driving_home_) return;  // drive-home started while this command waited
     if (scan_) used_scan_ = scan_->header.stamp;
+    state.header.stamp = used_scan_;  // the scan this decision answers: the agent pairs them by stamp
     const double closest = closestObstacle();
     state.closest_obstacle = closest;
     if (!finite(dqn)) {
@@ -182,21 +199,27 @@ class Arbiter {
       state.reason = why;
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", why.c_str());
     } else if (closest <= takeover_ + 1e-6) {  // the scan is float32: 0.17 must count as 0.17
-      if (last_controller_ != "dwa") ++takeovers_;
+      if (!dwa_in_charge_) {
+        ++takeovers_;
+        stuck_.reset();  // progress is judged from the takeover on
+        recovery_until_ = 0.0;
+      }
+      dwa_in_charge_ = true;
       state.controller = "dwa";
       state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(takeover_);
-      out = dwaCommand(*pose, goal_ ? *goal_ : aheadOf(*pose), &state.controller);
+      out = dwaCommand(*pose, goal_ ? *goal_ : aheadOf(*pose), &state.controller, goal_.has_value());
       ++dwa_steps_;
     } else {
+      dwa_in_charge_ = false;
       state.controller = "dqn";
       out = dqn;
       ++dqn_steps_;
     }
-    last_controller_ = state.controller;
     publish(out, state);
   }
 
-  // --- helpers (mutex held) --------------------------------------------------------------------------------------
+  // --- helpers: called with mutex_ held, except scanStamp() and robotPose(), which must be called without it
+  // --------------------------------------------------------------------------------------
   double closestObstacle() const {
     if (!scan_) return 1e9;
     double best = scan_->range_max;
@@ -249,17 +272,20 @@ class Arbiter {
   std::vector<tb::Point> scanPoints(const tb::Pose2D& pose) const {
     std::vector<tb::Point> pts;
     if (!scan_) return pts;
-    // base_scan sits on the robot's axis; its small offset is below the local field's resolution.
+    // Ranges are measured from the LiDAR, sensor_x ahead of base_footprint (-3.2 cm on the Burger).
+    const double sx = pose.x + sensor_x_ * std::cos(pose.yaw), sy = pose.y + sensor_x_ * std::sin(pose.yaw);
     for (size_t i = 0; i < scan_->ranges.size(); ++i) {
       const double r = scan_->ranges[i];
       if (!std::isfinite(r) || r < scan_->range_min || r > scan_->range_max) continue;
       const double a = pose.yaw + scan_->angle_min + i * scan_->angle_increment;
-      pts.push_back({pose.x + r * std::cos(a), pose.y + r * std::sin(a)});
+      pts.push_back({sx + r * std::cos(a), sy + r * std::sin(a)});
     }
     return pts;
   }
 
-  geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller) {
+  // has_goal: the target is a real goal (plan a path to it, judge progress on it); else a point ahead of the robot.
+  geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller,
+                                  bool has_goal = true) {
     const tb::Point final_target = target;
     const double t_now = ros::Time::now().toSec();
     tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
@@ -270,7 +296,7 @@ class Arbiter {
       *controller = "recovery";
       return safeTurn(pose, field, recovery_w_);
     }
-    if (!map_.empty()) {
+    if (!map_.empty() && has_goal) {
       if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
         path_ = tb::planPath(inflated_, {pose.x, pose.y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0});
         path_goal_ = target;
@@ -283,7 +309,7 @@ class Arbiter {
     const tb::DwaResult r = planner_->plan(pose, current, target, field);
     geometry_msgs::Twist out;
     // Progress is judged on the final target: the look-ahead point moves with the robot.
-    const bool stuck = stuck_.update(t_now, std::hypot(final_target.x - pose.x, final_target.y - pose.y));
+    const bool stuck = has_goal && stuck_.update(t_now, std::hypot(final_target.x - pose.x, final_target.y - pose.y));
     if (!r.found || stuck) {
       const auto& s = *scan_;
       std::vector<double> ranges(s.ranges.begin(), s.ranges.end());
@@ -321,7 +347,7 @@ class Arbiter {
   }
 
   void publish(const geometry_msgs::Twist& out, tb_msgs::ArbiterState& state) {
-    state.header.stamp = ros::Time::now();
+    if (state.header.stamp.isZero()) state.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
     state.cmd = out;
     state.takeovers = takeovers_;
     state.dwa_steps = dwa_steps_;
@@ -337,10 +363,16 @@ class Arbiter {
     const double tolerance = goal->tolerance > 0 ? goal->tolerance : home_tolerance_;
     const double timeout = goal->timeout > 0 ? goal->timeout : home_timeout_;
     const ros::Time start = ros::Time::now();
+    driving_home_ = true;
+    struct Done {
+      std::atomic<bool>& flag;
+      ~Done() { flag = false; }
+    } done{driving_home_};
     {
       std::lock_guard<std::mutex> lock(mutex_);
       path_.reset();
       stuck_.reset();
+      recovery_until_ = 0.0;
     }
     ros::Time last_scan;
     const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
@@ -425,11 +457,13 @@ class Arbiter {
   tb::Point home_;
   tb::StuckDetector stuck_;
   int replan_counter_ = 0;
-  std::string last_controller_ = "dqn";
+  bool dwa_in_charge_ = false;
+  std::atomic<bool> driving_home_{false};
   uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
   double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
   double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
   bool sync_to_clock_ = true;
+  double sensor_x_ = -0.032;
   double recovery_time_ = 1.0, recovery_until_ = 0.0, recovery_w_ = 0.0;
   int occupied_threshold_;
   tb::UnknownPolicy unknown_;
@@ -439,7 +473,13 @@ class Arbiter {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "dwa_arbiter");
   ros::NodeHandle nh, pnh("~");
-  Arbiter arbiter(nh, pnh);
+  std::unique_ptr<Arbiter> arbiter;
+  try {
+    arbiter = std::make_unique<Arbiter>(nh, pnh);
+  } catch (const std::invalid_argument& e) {
+    ROS_FATAL("dwa_arbiter: %s", e.what());
+    return 2;
+  }
   ros::AsyncSpinner spinner(4);  // the drive-home action blocks its thread while callbacks keep coming
   spinner.start();
   ros::waitForShutdown();

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "maze.hpp"
 #include "tb_dwa_assist/astar.hpp"
 
@@ -50,4 +52,17 @@ TEST(AStar, LookaheadNeverCutsTheCornerOfWallB) {
   const Point p = lookaheadPoint(*path, {2.36, 0.73}, 0.4, &inflated);
   EXPECT_TRUE(lineOfSight(inflated, {2.36, 0.73}, p, 0.15));
   EXPECT_GT(p.x, 2.25);  // still on the robot's side of the wall's end
+}
+
+TEST(AStar, AStartInsideInflationClimbsOutButNeverCrossesTheWall) {
+  const Grid map = test::mazeGrid();
+  const Grid inflated = map.inflated(0.14);
+  const auto clearance = map.distanceField();
+  // Just right of wall_a (x = 1.025), inside the inflation; the goal straight through the wall on the left side.
+  const auto path = planPath(inflated, {1.1, 0.3}, {0.8, 0.3}, PathCost{&clearance, 0.35, 5.0});
+  ASSERT_TRUE(path.has_value());
+  for (const auto& p : *path) EXPECT_FALSE(map.occupied(map.toCell(p))) << p.x << "," << p.y;
+  double top = -1e9;
+  for (const auto& p : *path) top = std::max(top, p.y);
+  EXPECT_GT(top, 1.2);  // around the top of wall_a, not through it
 }

@@ -30,7 +30,7 @@ class StepResult:
     pose: Pose
     collided: bool  # the simulator reported contact (always False on a robot)
     assisted: bool = False  # another controller (the DWA arbiter) drove this step
-    executed: tuple[float, float] | None = None  # (v, w) that was actually sent when assisted
+    executed: tuple[float, float] | None = None  # (v, w) actually sent when assisted; None: the robot was stopped
 
 
 class Env(Protocol):

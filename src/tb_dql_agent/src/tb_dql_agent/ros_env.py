@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -146,7 +147,10 @@ class RosEnv:
                 return odom_ok and (not (self.use_contacts and after_step) or t.to_nsec() in self.contacts)
 
             # In lockstep odom and contact carry the scan's stamp; on a robot odom runs faster than the scan.
-            self.cond.wait_for(paired, 1.0)
+            if not self.cond.wait_for(paired, 1.0):
+                rospy.logwarn_throttle(
+                    10.0, f"scan at {t.to_sec():.2f}: no odometry/contact of that time within 1 s; using the latest"
+                )
             odom = next((o for o in self.odom if o.header.stamp >= t), self.odom[-1])
             collided = self.contacts.get(t.to_nsec(), False)
         self._last_stamp = t
@@ -175,28 +179,59 @@ class RosEnv:
         t = self.tf_buffer.lookup_transform(self.pose_frame, self.base_frame, at).transform
         return t.translation.x, t.translation.y, yaw_of(t.rotation)
 
+    def _latest_stamp(self) -> rospy.Time:
+        with self.cond:
+            return max(self._last_stamp, self.scan.header.stamp)
+
+    def _settle(self) -> rospy.Time:
+        """The stamp of the last scan once scans stop arriving for 50 ms (drive-home's last ones are in flight)."""
+        for _ in range(20):
+            with self.cond:
+                n = self.scan.header.stamp
+            threading.Event().wait(0.05)
+            with self.cond:
+                if self.scan.header.stamp == n:
+                    break
+        return self._latest_stamp()
+
     def reset(self) -> tuple[np.ndarray, Pose]:
-        with self.cond:  # the observation must come after the reset, not be the latched one from before
-            stamp = max(self._last_stamp, self.scan.header.stamp)
-        if self.drive_client is not None and self._drive_home():
-            self.publish_cmd(0.0, 0.0)  # one still step: the observation the next episode starts from
+        # The observation returned must come after the reset, not be the latched or in-flight one from before.
+        if self.drive_client is not None:
+            driven = self._drive_home()
+            stamp = self._settle()
+            if driven or self.reset_proxy is None:
+                self.publish_cmd(0.0, 0.0)  # one still step: the observation the next episode starts from
+            else:
+                self.reset_proxy()
         elif self.reset_proxy is not None:
+            stamp = self._latest_stamp()
             self.reset_proxy()
         else:
+            stamp = self._latest_stamp()
             self.publish_cmd(0.0, 0.0)
         ranges, pose, _ = self._observation_after(stamp, after_step=False)
         return ranges, pose
 
     def _drive_home(self) -> bool:
+        import actionlib
         from geometry_msgs.msg import Pose2D
 
         from tb_msgs.msg import DriveHomeGoal
 
         self.drive_client.send_goal(DriveHomeGoal(target=Pose2D(self.home[0], self.home[1], 0.0)))
-        for _ in range(6000):  # wall time, 10 min: in lockstep the action is as fast as the simulator
-            if self.drive_client.wait_for_result(rospy.Duration(0.1)) or rospy.is_shutdown():
-                break
+        deadline = time.monotonic() + 600.0  # wall time: the action bounds itself in sim time
+        done = (
+            actionlib.GoalStatus.SUCCEEDED,
+            actionlib.GoalStatus.ABORTED,
+            actionlib.GoalStatus.PREEMPTED,
+            actionlib.GoalStatus.REJECTED,
+            actionlib.GoalStatus.RECALLED,
+        )
+        while self.drive_client.get_state() not in done and time.monotonic() < deadline and not rospy.is_shutdown():
             threading.Event().wait(0.01)
+        if self.drive_client.get_state() not in done:
+            self.drive_client.cancel_goal()  # or the arbiter keeps ignoring the DQN
+            threading.Event().wait(0.5)
         result = self.drive_client.get_result()
         if result is not None and result.success:
             return True
@@ -217,10 +252,16 @@ class RosEnv:
         if not self.use_arbiter:
             return StepResult(ranges, pose, collided)
         with self.cond:  # the arbiter stamps its decision with the time of the scan the command answered
-            self.cond.wait_for(lambda: any(k >= stamp.to_nsec() for k in self.arbiter_states), 1.0)
-            state = next((m for k, m in self.arbiter_states.items() if k >= stamp.to_nsec()), None)
-        if state is None or state.controller == "dqn":
+            key = stamp.to_nsec()
+            self.cond.wait_for(lambda: key in self.arbiter_states, 1.0)
+            state = self.arbiter_states.get(key)
+        if state is None:
+            rospy.logwarn_throttle(10.0, f"no arbiter decision stamped {stamp.to_sec():.2f}; counting a DQN step")
             return StepResult(ranges, pose, collided)
+        if state.controller == "dqn":
+            return StepResult(ranges, pose, collided)
+        if state.controller == "stop":  # nothing was driven: nothing to learn as an action
+            return StepResult(ranges, pose, collided, True, None)
         return StepResult(ranges, pose, collided, True, (state.cmd.linear.x, state.cmd.angular.z))
 
     def set_goal(self, goal: tuple[float, float]) -> None:

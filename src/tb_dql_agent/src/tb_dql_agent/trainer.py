@@ -170,9 +170,9 @@ class Trainer:
     def _assisted_action(self, chosen: int, executed: tuple[float, float] | None) -> int | None:
         """What replay learns from a step the DWA drove (learner.assisted_replay, docs/method.md)."""
         mode = self.config.learner.assisted_replay
-        if mode == "skip":
-            return None
-        if mode == "dqn" or executed is None:
+        if mode == "skip" or (mode == "executed" and executed is None):
+            return None  # executed None: the arbiter stopped the robot, no action ran
+        if mode == "dqn":
             return chosen
         return int(np.argmin([abs(executed[1] - w) for w in ANGULAR]))  # all actions share v: nearest turn rate
 

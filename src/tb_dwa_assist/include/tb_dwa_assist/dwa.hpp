@@ -39,7 +39,8 @@ struct DwaResult {
 
 class DwaPlanner {
  public:
-  explicit DwaPlanner(DwaConfig config) : config_(config) {}
+  // Throws std::invalid_argument for a configuration that cannot score anything (no samples, cap <= 0, ...).
+  explicit DwaPlanner(DwaConfig config);
   const DwaConfig& config() const { return config_; }
 
   DwaResult plan(const Pose2D& pose, const Velocity& current, const Point& target, const ObstacleField& field) const;
