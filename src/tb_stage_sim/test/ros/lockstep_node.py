@@ -68,17 +68,19 @@ class TestLockstep(unittest.TestCase):
         self.assertAlmostEqual(t.transform.translation.z, 0.182, places=6)
         for _ in range(3):
             self.client.step(0.1, 0.0)
-        t = self.lookup_while_stepping(buf, "odom", "base_footprint")
+        position = self.client.odom_position()
         with self.client.cond:
-            odom = self.client.odom
-        self.assertEqual(t.header.stamp, odom.header.stamp)
-        self.assertAlmostEqual(t.transform.translation.x, odom.pose.pose.position.x, places=6)
+            stamp = self.client.odom.header.stamp
+        t = self.lookup_while_stepping(buf, "odom", "base_footprint", stamp)
+        self.assertEqual(t.header.stamp, stamp)
+        self.assertAlmostEqual(t.transform.translation.x, position.x, places=6)
 
-    def lookup_while_stepping(self, buf, target, source):
-        """Sim time only moves when we command, so wait in wall time and keep the simulator going."""
+    def lookup_while_stepping(self, buf, target, source, at=None):
+        """Sim time only moves when we command, so wait in wall time (tf arrives on its own connection)."""
+        at = rospy.Time(0) if at is None else at
         for _ in range(100):
-            if buf.can_transform(target, source, rospy.Time(0)):
-                return buf.lookup_transform(target, source, rospy.Time(0))
+            if buf.can_transform(target, source, at):
+                return buf.lookup_transform(target, source, at)
             threading.Event().wait(0.05)
         self.fail(f"no tf {target} -> {source}")
 

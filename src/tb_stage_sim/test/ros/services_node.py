@@ -45,9 +45,7 @@ class TestServices(unittest.TestCase):
             self.assertAlmostEqual(x, 0.0, places=9)
             self.assertAlmostEqual(y, 0.0, places=9)
             self.assertAlmostEqual(yaw, 0.0, places=9)
-            with c.cond:
-                odom = c.odom.pose.pose.position
-            self.assertAlmostEqual(odom.x, 0.0, places=9)
+            self.assertAlmostEqual(c.odom_position().x, 0.0, places=9)
         with c.cond:
             clock = list(c.clock)
         self.assertTrue(all(b >= a for a, b in itertools.pairwise(clock)), "/clock went backwards")

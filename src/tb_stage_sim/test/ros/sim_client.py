@@ -38,6 +38,7 @@ class SimClient:
     def _on_odom(self, msg: Odometry) -> None:
         with self.cond:
             self.odom = msg
+            self.cond.notify_all()
 
     def _on_truth(self, msg: Odometry) -> None:
         with self.cond:
@@ -68,7 +69,22 @@ class SimClient:
             # The truth message is published before the scan of the same step.
             return self.scans[-1]
 
+    def _caught_up(self) -> None:
+        """Ground truth and odometry of the latest scan's instant: they travel on their own connections."""
+        stamp = self.scans[-1].header.stamp
+        ok = self.cond.wait_for(
+            lambda: self.truth.header.stamp >= stamp and self.odom is not None and self.odom.header.stamp >= stamp, 10.0
+        )
+        if not ok:
+            raise AssertionError(f"no ground truth/odometry stamped {stamp.to_sec():.2f}")
+
     def truth_pose(self) -> tuple[float, float, float]:
         with self.cond:
+            self._caught_up()
             p = self.truth.pose.pose
         return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def odom_position(self):
+        with self.cond:
+            self._caught_up()
+            return self.odom.pose.pose.position
