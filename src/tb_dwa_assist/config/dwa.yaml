@@ -26,9 +26,7 @@ unknown_cells: free        # free | occupied: GMapping's -1 cells
 sensor_timeout: 0.5        # s (sim time): older scan/odom/tf -> zero velocity
 map_frame: map
 base_frame: base_footprint
-home_x: 0.0
-home_y: 0.0
-home_tolerance: 0.1        # m
+home_tolerance: 0.1        # m: drive_home goals with tolerance 0 (the target comes with the goal)
 home_timeout: 120.0        # s (sim time)
 stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free space
 recovery_turn: 1.0         # rad/s

@@ -83,8 +83,6 @@ class Arbiter {
     unknown_ = unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied;
     pnh.param<std::string>("map_frame", map_frame_, "map");
     pnh.param<std::string>("base_frame", base_frame_, "base_footprint");
-    pnh.param("home_x", home_.x, 0.0);
-    pnh.param("home_y", home_.y, 0.0);
     pnh.param("home_tolerance", home_tolerance_, 0.1);
     pnh.param("home_timeout", home_timeout_, 120.0);
     pnh.param("stuck_time", stuck_time_, 3.0);
@@ -454,7 +452,6 @@ class Arbiter {
   std::optional<tb::Point> goal_;
   std::optional<std::vector<tb::Point>> path_;
   tb::Point path_goal_;
-  tb::Point home_;
   tb::StuckDetector stuck_;
   int replan_counter_ = 0;
   bool dwa_in_charge_ = false;

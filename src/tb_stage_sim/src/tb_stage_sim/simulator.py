@@ -76,7 +76,7 @@ class Simulator:
     def reset(self) -> None:
         """Robot back to its spawn pose, stopped, odometry zeroed; sim time keeps running (never rewinds)."""
         self.teleport(self.spawn)
-        self._ox = self._oy = self._oth = 0.0
+        self._ox = self._oy = self._oth = 0.0  # exactly: inverse(spawn) * spawn can leave 1e-17 residues
 
     def teleport(self, pose: Pose2D) -> None:
         """Move the robot; odometry jumps with it, as if the robot had driven there without slip."""
