@@ -45,3 +45,6 @@ class WaypointFollower:
 
 
 MAZE_TOUR = [(0.2, 1.75), (1.25, 1.75), (1.4, 0.1), (2.5, 0.1), (2.5, 1.9), (3.0, 1.9)]
+# Through the maze and back to the start: the second pass sees the walls again, as a SLAM exploration run should.
+MAZE_LOOP = [*MAZE_TOUR, (2.5, 1.9), (2.5, 0.1), (1.4, 0.1), (1.25, 1.75), (0.2, 1.75), (0.0, 0.0)]
+TOURS = {"maze_tour": MAZE_TOUR, "maze_loop": MAZE_LOOP}

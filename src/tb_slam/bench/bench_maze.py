@@ -1,0 +1,58 @@
+"""Map and trajectory quality of the scripted maze exploration (mapping.launch's tour, in-process) over seeds."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from tb_slam.config import SlamConfig
+from tb_slam.grid import GridSpec, resample
+from tb_slam.metrics import ate, score_map
+from tb_slam.simrun import run_tour
+from tb_stage_sim.config import SimConfig, from_dict
+from tb_stage_sim.driver import TOURS
+from tb_stage_sim.raster import rasterize
+from tb_stage_sim.world import load_world
+
+NOISE = Path(__file__).resolve().parents[2] / "tb_stage_sim" / "config" / "noise_realistic.yaml"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--tour", default="maze_loop", choices=sorted(TOURS))
+    parser.add_argument("--particles", type=int, default=30)
+    args = parser.parse_args()
+    world = load_world("maze_physical")
+    sim_config = from_dict(SimConfig, yaml.safe_load(NOISE.read_text()), source=str(NOISE))
+    truth, (ox, oy) = rasterize(world, 0.05)
+    core, _ = rasterize(world, 0.05, core=0.5)
+    spec = GridSpec(ox, oy, 0.05, truth.shape[1], truth.shape[0])
+    j, i = spec.cell_of(0.0, 0.0)
+    rows = []
+    for seed in range(args.seeds):
+        run = run_tour(world, TOURS[args.tour], SlamConfig(particles=args.particles), sim_config, seed=seed)
+        s = score_map(resample(run.slam.occupancy(), run.slam.spec, spec), truth, (int(j), int(i)), core=core)
+        drift = np.hypot(*(run.odom[:, :2] - run.truth[:, :2]).T)
+        rows.append(
+            (ate(run.estimate, run.truth), ate(run.odom, run.truth), drift.max(), s.f1, s.false_free, s.coverage)
+        )
+        print(
+            f"seed {seed}: slam ATE {rows[-1][0]:.3f} m, odometry ATE {rows[-1][1]:.3f} m (max {drift.max():.3f}), "
+            f"wall F1 {s.f1:.3f} (P {s.precision:.3f} R {s.recall:.3f}), false free {s.false_free:.3%}, "
+            f"coverage {s.coverage:.3f}"
+        )
+    m = np.mean(rows, axis=0)
+    worst_ff = max(r[4] for r in rows)
+    print(
+        f"slam_ate_m={m[0]:.4f} odom_ate_m={m[1]:.4f} odom_max_drift_m={m[2]:.3f} wall_f1={m[3]:.4f} "
+        f"false_free={m[4]:.4f} false_free_worst={worst_ff:.4f} coverage={m[5]:.3f} seeds={args.seeds} "
+        f"tour={args.tour} particles={args.particles}"
+    )
+
+
+if __name__ == "__main__":
+    main()

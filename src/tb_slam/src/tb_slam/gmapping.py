@@ -1,0 +1,243 @@
+"""A Rao-Blackwellized particle filter run the way GMapping's GridSlamProcessor runs it.
+
+Every scan: each particle's pose is moved by the odometry increment with sampled noise. Once odometry has moved
+`linear_update` or turned `angular_update` (or `temporal_update` seconds passed), an update runs: every particle is
+hill-climbed against its own map, weighted by the scan log-likelihood at the kept pose, the particles are resampled
+(systematic) only when the effective sample size falls below `resample_threshold` N, and the scan is registered into
+every particle's map. The map and pose reported are the particle with the highest accumulated log-likelihood.
+
+In localization mode the particles share one fixed map (a saved one) and nothing is registered.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tb_slam import kernels
+from tb_slam.config import SlamConfig
+from tb_slam.grid import GridSpec, ternary
+from tb_slam.motion import MotionModel, compose, inverse, wrap
+from tb_slam.resampling import entropy, neff, normalized, slot_assignment, systematic
+from tb_slam.scan import Beams, prepare
+
+
+@dataclass(frozen=True)
+class UpdateReport:
+    """What one filter update did (for logs, the entropy topic and benchmarks)."""
+
+    time: float
+    neff: float
+    entropy: float
+    resampled: bool
+    best: int
+    best_score: float
+    best_matched: int
+    match_failures: int  # particles whose match scored below minimum_score and kept the odometry pose
+
+
+class GridSlam:
+    def __init__(
+        self,
+        config: SlamConfig,
+        sensor: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        seed: int = 0,
+        static_map: tuple[np.ndarray, GridSpec] | None = None,
+        initial_pose: tuple[float, float, float] | None = None,
+    ):
+        """sensor: the laser's pose in the base frame. static_map: (cells, spec) for localization on a saved map,
+        where initial_pose (map frame) is required."""
+        self.config = config
+        self.sensor = np.asarray(sensor, dtype=np.float64)
+        self.rng = np.random.default_rng(seed)
+        self.motion = MotionModel(config.srr, config.srt, config.str, config.stt)
+        n = config.particles
+        self.localizing = static_map is not None
+        if static_map is not None:
+            cells, self.spec = static_map
+            if initial_pose is None:
+                raise ValueError("localization on a saved map needs an initial pose in the map frame")
+            self.maps = np.ascontiguousarray(cells, dtype=np.float32)[None]
+            self.map_of = np.zeros(n, dtype=np.int64)
+        else:
+            self.spec = GridSpec.from_bounds(config.xmin, config.ymin, config.xmax, config.ymax, config.delta)
+            self.maps = self.spec.empty_cells(n)
+            self.map_of = np.arange(n, dtype=np.int64)
+        self.initial_pose = None if initial_pose is None else np.asarray(initial_pose, dtype=np.float64)
+        self.poses = np.zeros((n, 3))
+        self.log_weights = np.zeros(n)
+        self.weight_sums = np.zeros(n)
+        self.odom: np.ndarray | None = None  # odometry pose at the last scan
+        self.update_odom: np.ndarray | None = None  # odometry pose at the last update
+        self._map_to_odom = np.zeros(3)
+        self.linear_distance = 0.0
+        self.angular_distance = 0.0
+        self.last_update_time = -np.inf
+        self.updates = 0
+        self.scans = 0
+        self.last_report: UpdateReport | None = None
+        # Trajectory tree: per update, each slot's pose, the slot of the previous update it descends from, and
+        # the time and odometry of that update. The best particle's path is found by walking it backwards.
+        self._tree: list[tuple[np.ndarray, np.ndarray, float, np.ndarray]] = []
+
+    # --- results ---------------------------------------------------------------------------------------------------
+    @property
+    def best(self) -> int:
+        return int(np.argmax(self.weight_sums))
+
+    @property
+    def pose(self) -> np.ndarray:
+        """The best particle's base pose in the map frame."""
+        return self.poses[self.best].copy()
+
+    def map_to_odom(self) -> np.ndarray:
+        """map -> odom from the best particle at the last update (identity before the first scan). Between updates
+        the particles keep moving with sampled noise, so this is fixed at update time, as GMapping does."""
+        return self._map_to_odom.copy()
+
+    def best_trajectory(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(times, poses, odometry) at every update along the best particle's ancestry: the path its map was built
+        from, which later updates may have corrected (unlike the pose reported at the time)."""
+        k = self.best
+        times, poses, odoms = [], [], []
+        for slot_poses, parents, time, odom in reversed(self._tree):
+            times.append(time)
+            poses.append(slot_poses[k])
+            odoms.append(odom)
+            k = int(parents[k])
+        return np.array(times[::-1]), np.array(poses[::-1]), np.array(odoms[::-1])
+
+    def occupancy(self) -> np.ndarray:
+        """The best particle's map as -1/0/100 (row = y)."""
+        return ternary(self.maps[self.map_of[self.best]], self.config.occ_thresh)
+
+    def beams(self, ranges, angle_min: float, angle_increment: float, range_min: float, range_max: float) -> Beams:
+        """A scan's beams with GMapping's range limit: max_range, or the scan's range_max - 0.01 when unset, so
+        no-return beams reported as range_max are dropped rather than drawn as walls."""
+        limit = self.config.max_range if self.config.max_range > 0 else range_max - 0.01
+        return prepare(ranges, angle_min, angle_increment, range_min, limit)
+
+    # --- the filter ------------------------------------------------------------------------------------------------
+    def process(self, odom: tuple[float, float, float] | np.ndarray, time: float, beams: Beams) -> bool:
+        """One scan with the odometry pose at its time. Returns True when a filter update ran."""
+        odom = np.asarray(odom, dtype=np.float64)
+        if not np.all(np.isfinite(odom)) or not np.isfinite(time):
+            raise ValueError(f"odometry pose and time must be finite, got {odom.tolist()} at {time}")
+        cfg = self.config
+        self.scans += 1
+        if self.odom is None:
+            return self._first_scan(odom, time, beams)
+        self.poses = self.motion.sample(self.poses, odom, self.odom, self.rng)
+        move = odom - self.odom
+        self.linear_distance += float(np.hypot(move[0], move[1]))
+        self.angular_distance += float(abs(wrap(move[2])))
+        self.odom = odom
+        due = (
+            self.linear_distance >= cfg.linear_update
+            or self.angular_distance >= cfg.angular_update
+            or (cfg.temporal_update >= 0 and time - self.last_update_time > cfg.temporal_update)
+        )
+        if not due:
+            return False
+        self._update(odom, time, beams)
+        return True
+
+    def _first_scan(self, odom: np.ndarray, time: float, beams: Beams) -> bool:
+        """GMapping starts the map frame at the first odometry pose; on a saved map the particles start spread
+        around the given initial pose."""
+        n = self.config.particles
+        if self.localizing:
+            spread = np.array([self.config.initial_spread_xy] * 2 + [self.config.initial_spread_yaw])
+            self.poses = self.initial_pose + self.rng.normal(0.0, 1.0, (n, 3)) * spread
+            self.poses[0] = self.initial_pose
+            self.poses[:, 2] = wrap(self.poses[:, 2])
+        else:
+            self.poses = np.repeat(odom[None], n, axis=0)
+        self.odom = self.update_odom = odom
+        self.last_update_time = time
+        if self.localizing:
+            self._update(odom, time, beams)
+        else:
+            self._tree.append((self.poses.copy(), np.arange(n), time, odom))
+            self._register(beams)
+            self.updates += 1
+            self._map_to_odom = compose(self.poses[self.best], inverse(odom))
+        return True
+
+    def _update(self, odom: np.ndarray, time: float, beams: Beams) -> None:
+        cfg, spec = self.config, self.spec
+        poses, scores, likes, matched = kernels.match_particles(
+            self.maps,
+            self.map_of,
+            self.poses,
+            self.sensor,
+            spec.origin_x,
+            spec.origin_y,
+            spec.resolution,
+            beams.ranges,
+            beams.cos,
+            beams.sin,
+            cfg.max_urange,
+            cfg.lskip + 1,
+            cfg.kernel_size,
+            cfg.sigma,
+            cfg.lsigma,
+            cfg.lstep,
+            cfg.astep,
+            cfg.iterations,
+            cfg.minimum_score,
+        )
+        poses[:, 2] = wrap(poses[:, 2])
+        self.poses = poses
+        self.log_weights += likes
+        self.weight_sums += likes
+        weights = normalized(self.log_weights, cfg.ogain)
+        n_eff = neff(weights)
+        best_before = int(np.argmax(self.weight_sums))
+        report_entropy = entropy(weights)
+        resampled = n_eff < cfg.resample_threshold * cfg.particles
+        parent = self._resample(weights) if resampled else np.arange(cfg.particles)
+        self._tree.append((self.poses.copy(), parent, time, odom))
+        if not self.localizing:
+            self._register(beams)
+        self.linear_distance = self.angular_distance = 0.0
+        self.last_update_time = time
+        self.update_odom = odom
+        self.updates += 1
+        self._map_to_odom = compose(self.poses[self.best], inverse(odom))
+        self.last_report = UpdateReport(
+            time,
+            n_eff,
+            report_entropy,
+            resampled,
+            self.best,
+            float(scores[best_before]),
+            int(matched[best_before]),
+            int(np.count_nonzero(scores <= cfg.minimum_score)),
+        )
+
+    def _resample(self, weights: np.ndarray) -> np.ndarray:
+        parent, copies = slot_assignment(systematic(weights, self.rng))
+        if not self.localizing:
+            for src, dst in copies:
+                self.maps[dst] = self.maps[src]
+        self.poses = self.poses[parent]
+        self.weight_sums = self.weight_sums[parent]
+        self.log_weights = np.zeros_like(self.log_weights)
+        return parent
+
+    def _register(self, beams: Beams) -> None:
+        spec = self.spec
+        kernels.register_particles(
+            self.maps,
+            self.poses,
+            self.sensor,
+            spec.origin_x,
+            spec.origin_y,
+            spec.resolution,
+            beams.ranges,
+            beams.cos,
+            beams.sin,
+            self.config.max_urange,
+        )
