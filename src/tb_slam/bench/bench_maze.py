@@ -38,18 +38,28 @@ def main() -> None:
         s = score_map(resample(run.slam.occupancy(), run.slam.spec, spec), truth, (int(j), int(i)), core=core)
         drift = np.hypot(*(run.odom[:, :2] - run.truth[:, :2]).T)
         rows.append(
-            (ate(run.estimate, run.truth), ate(run.odom, run.truth), drift.max(), s.f1, s.false_free, s.coverage)
+            (
+                ate(run.estimate, run.truth),
+                ate(run.odom, run.truth),
+                drift.max(),
+                s.f1,
+                s.false_free,
+                s.coverage,
+                s.wall_gaps,
+            )
         )
         print(
             f"seed {seed}: slam ATE {rows[-1][0]:.3f} m, odometry ATE {rows[-1][1]:.3f} m (max {drift.max():.3f}), "
-            f"wall F1 {s.f1:.3f} (P {s.precision:.3f} R {s.recall:.3f}), false free {s.false_free:.3%}, "
+            f"wall F1 {s.f1:.3f} (P {s.precision:.3f} R {s.recall:.3f}), false free {s.false_free:.2%} "
+            f"(gaps {s.wall_gaps:.2%}), "
             f"coverage {s.coverage:.3f}"
         )
     m = np.mean(rows, axis=0)
     worst_ff = max(r[4] for r in rows)
     print(
         f"slam_ate_m={m[0]:.4f} odom_ate_m={m[1]:.4f} odom_max_drift_m={m[2]:.3f} wall_f1={m[3]:.4f} "
-        f"false_free={m[4]:.4f} false_free_worst={worst_ff:.4f} coverage={m[5]:.3f} seeds={args.seeds} "
+        f"false_free={m[4]:.4f} false_free_worst={worst_ff:.4f} wall_gaps={m[6]:.4f} coverage={m[5]:.3f} "
+        f"seeds={args.seeds} "
         f"tour={args.tour} particles={args.particles}"
     )
 

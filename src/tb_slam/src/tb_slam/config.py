@@ -45,7 +45,7 @@ class SlamConfig:
     xmax: float = 10.0
     ymax: float = 10.0
     delta: float = field(default=0.05, metadata=constraint(positive, "> 0 (m per cell)"))
-    occ_thresh: float = field(default=0.25, metadata=constraint(_unit, "in [0, 1]"))
+    occ_thresh: float = field(default=0.1, metadata=constraint(_unit, "in [0, 1]"))  # slam_gmapping: 0.25
     # Localization on a saved map: spread of the initial particle cloud around the initial pose
     initial_spread_xy: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (m)"))
     initial_spread_yaw: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (rad)"))

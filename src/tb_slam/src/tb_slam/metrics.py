@@ -54,7 +54,8 @@ class MapScore:
     precision: float  # estimated wall cells within `tolerance` cells of a ground-truth wall
     recall: float  # visible ground-truth wall cells within `tolerance` cells of an estimated wall
     f1: float
-    false_free: float  # visible ground-truth wall cells the estimate marks free (what misleads a planner)
+    false_free: float  # visible ground-truth wall cells the estimate marks free, cell by cell
+    wall_gaps: float  # of those, the ones with no estimated wall within `tolerance` cells: a hole a planner could use
     coverage: float  # reachable ground-truth free cells the estimate has seen
 
 
@@ -81,10 +82,12 @@ def score_map(
     precision = float(np.mean(near_truth[est_walls])) if est_walls.any() else 0.0
     recall = float(np.mean(near_estimate[walls])) if walls.any() else 0.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
-    false_free = float(np.mean(estimate[core_walls] == FREE)) if core_walls.any() else 0.0
+    marked_free = estimate[core_walls] == FREE
+    false_free = float(np.mean(marked_free)) if core_walls.any() else 0.0
+    gaps = float(np.mean(marked_free & ~near_estimate[core_walls])) if core_walls.any() else 0.0
     space = reachable(~true_walls, start) & ~true_walls
     coverage = float(np.mean(estimate[space] >= 0)) if space.any() else 0.0
-    return MapScore(precision, recall, f1, false_free, coverage)
+    return MapScore(precision, recall, f1, false_free, gaps, coverage)
 
 
 def along_odometry(

@@ -61,6 +61,7 @@ class TestMapping(unittest.TestCase):
         self.assertGreaterEqual(score.f1, 0.95, score)
         self.assertGreater(score.coverage, 0.9, score)
         self.assertLess(score.false_free, 0.05, score)
+        self.assertLess(score.wall_gaps, 0.01, score)
 
     def test_map_to_odom_corrects_the_drift(self) -> None:
         self.assertTrue(self.finished)

@@ -44,6 +44,7 @@ def test_the_map_matches_the_worlds_raster(maze, loop_run):
     assert score.f1 >= 0.95
     assert score.coverage > 0.95
     assert score.false_free < 0.05
+    assert score.wall_gaps < 0.01
 
 
 def test_updates_follow_the_gating_and_resample_only_when_needed(maze, realistic):

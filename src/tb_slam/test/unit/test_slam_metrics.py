@@ -16,6 +16,7 @@ def test_perfect_and_shifted_maps():
     truth = _box()
     perfect = score_map(truth.copy(), truth, (3, 3))
     assert (perfect.precision, perfect.recall, perfect.f1, perfect.false_free, perfect.coverage) == (1, 1, 1, 0, 1)
+    assert perfect.wall_gaps == 0
     shifted = np.roll(truth, 1, axis=1)
     assert score_map(shifted, truth, (3, 3), tolerance=1).f1 == 1.0
     assert score_map(shifted, truth, (3, 3), tolerance=0).f1 < 0.7
@@ -29,7 +30,17 @@ def test_missing_walls_count_as_false_free_and_unseen_cells_do_not():
     s = score_map(estimate, truth, (3, 3))
     walls = visible_walls(truth, (3, 3)).sum()
     assert np.isclose(s.false_free, 5 / walls)
+    assert np.isclose(s.wall_gaps, 3 / walls)  # the two end cells of the hole have a wall next to them
     assert s.recall < 1.0 and s.precision == 1.0
+
+
+def test_a_wall_drawn_one_cell_off_is_free_cell_by_cell_but_not_a_gap():
+    truth = _box()
+    estimate = truth.copy()
+    estimate[1, 3:8] = 0
+    estimate[2, 3:8] = 100  # the same stretch of wall, one cell inward
+    s = score_map(estimate, truth, (3, 3))
+    assert s.false_free > 0 and s.wall_gaps == 0 and s.f1 == 1.0
 
 
 def test_inside_of_solids_is_not_a_visible_wall():
