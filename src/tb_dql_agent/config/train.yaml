@@ -20,6 +20,7 @@ learner:
   assisted_replay: executed  # DWA-driven steps: executed (nearest action) | skip | dqn
   double_dqn: false
   dueling: false
+  fused: true                # the hand-written update (fused.py) where it applies; false: autograd
 exploration:
   method: dynamic            # static | scenario | dynamic
   epsilon_start: 1.0

@@ -6,6 +6,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from tb_dql_agent import fused
 from tb_dql_agent.config import LearnerConfig
 from tb_dql_agent.network import QNetwork
 
@@ -25,11 +26,19 @@ class DQNAgent:
         self.loss_fn = nn.MSELoss() if config.loss == "mse" else nn.SmoothL1Loss()
         self.updates = 0
         self._obs = torch.zeros(1, obs_dim)
+        # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
+        self.fused = (
+            fused.FusedUpdate(self.q, self.target, self.optimizer, config.gamma, config.loss, config.double_dqn)
+            if config.fused and fused.supports(self.q, self.optimizer)
+            else None
+        )
 
     @torch.no_grad()
     def greedy(self, obs: np.ndarray) -> int:
-        self.q.eval()  # acting never uses dropout
         self._obs[0] = torch.from_numpy(obs)
+        if self.fused is not None:
+            return int(self.fused.forward(self.fused.q_layers, self._obs).argmax(dim=1).item())
+        self.q.eval()  # acting never uses dropout
         return int(self.q(self._obs).argmax(dim=1).item())
 
     def act(self, obs: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
@@ -43,6 +52,10 @@ class DQNAgent:
         obs_t, next_t = torch.from_numpy(obs), torch.from_numpy(next_obs)
         act_t = torch.from_numpy(action)
         rew_t, done_t = torch.from_numpy(reward), torch.from_numpy(done)
+        if self.fused is not None:
+            loss = self.fused(obs_t, act_t, rew_t, next_t, done_t)
+            self._count_update()
+            return loss
         with torch.no_grad():  # targets in eval mode, as the actions were chosen
             if self.config.double_dqn:
                 self.q.eval()
@@ -57,10 +70,13 @@ class DQNAgent:
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         self.optimizer.step()
+        self._count_update()
+        return float(loss.detach())
+
+    def _count_update(self) -> None:
         self.updates += 1
         if self.updates % self.config.target_update == 0:
             self.target.load_state_dict(self.q.state_dict())
-        return float(loss.detach())
 
     def state_dict(self) -> dict:
         return {

@@ -51,6 +51,7 @@ class LearnerConfig:
     )
     double_dqn: bool = False
     dueling: bool = False
+    fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd
     hidden: int = field(default=64, metadata=constraint(positive, "a positive integer"))
     dropout: float = field(default=0.2, metadata=constraint(lambda x: 0 <= x < 1, "in [0, 1)"))
 
