@@ -7,14 +7,10 @@ from pathlib import Path
 
 import yaml
 
-from tb_stage_sim.config import constraint, from_dict, positive
+from tb_stage_sim.config import constraint, from_dict, positive, unit_interval
 from tb_stage_sim.errors import ConfigError
 
 METHODS = ("static", "scenario", "dynamic")
-
-
-def _unit(x: float) -> bool:
-    return 0.0 <= x <= 1.0
 
 
 @dataclass(frozen=True)
@@ -37,7 +33,7 @@ class LearnerConfig:
         default="float32", metadata=constraint(lambda s: s in ("float32", "float16"), "'float32' or 'float16'")
     )
     target_update: int = field(default=2000, metadata=constraint(positive, "a positive integer (optimizer steps)"))
-    gamma: float = field(default=0.99, metadata=constraint(_unit, "in [0, 1]"))
+    gamma: float = field(default=0.99, metadata=constraint(unit_interval, "in [0, 1]"))
     learning_rate: float = field(default=2.525e-4, metadata=constraint(positive, "> 0"))
     batch_size: int = field(default=64, metadata=constraint(positive, "a positive integer"))
     learning_starts: int = field(default=64, metadata=constraint(lambda x: x >= 1, ">= 1 (transitions)"))
@@ -59,13 +55,13 @@ class LearnerConfig:
 @dataclass(frozen=True)
 class ExplorationConfig:
     method: str = field(default="dynamic", metadata=constraint(lambda s: s in METHODS, f"one of {METHODS}"))
-    epsilon_start: float = field(default=1.0, metadata=constraint(_unit, "in [0, 1]"))
-    epsilon_min: float = field(default=0.05, metadata=constraint(_unit, "in [0, 1]"))
+    epsilon_start: float = field(default=1.0, metadata=constraint(unit_interval, "in [0, 1]"))
+    epsilon_min: float = field(default=0.05, metadata=constraint(unit_interval, "in [0, 1]"))
     decay: float = field(default=0.99, metadata=constraint(lambda x: 0 < x <= 1, "in (0, 1]"))
     violation_window: int = field(default=7, metadata=constraint(positive, "a positive integer"))
     scenario_penalty: float = 4.5
     scenario_alpha: float = field(default=1.0, metadata=constraint(lambda x: -1 <= x <= 1, "in [-1, 1]"))
-    dynamic_goal_rate: float = field(default=0.5, metadata=constraint(_unit, "in [0, 1]"))
+    dynamic_goal_rate: float = field(default=0.5, metadata=constraint(unit_interval, "in [0, 1]"))
     dynamic_max_violations: int = field(default=10, metadata=constraint(lambda x: x >= 0, ">= 0"))
     dynamic_rate: float = field(default=0.01, metadata=constraint(lambda x: 0 < x < 1, "in (0, 1)"))
 

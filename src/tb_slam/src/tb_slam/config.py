@@ -5,19 +5,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from tb_stage_sim.config import constraint, from_dict, non_negative, positive
+from tb_stage_sim.config import constraint, from_dict, non_negative, positive, unit_interval
 from tb_stage_sim.errors import ConfigError
-
-
-def _unit(x: float) -> bool:
-    return 0.0 <= x <= 1.0
 
 
 @dataclass(frozen=True)
 class SlamConfig:
     # Filter
     particles: int = field(default=30, metadata=constraint(positive, "a positive integer"))
-    resample_threshold: float = field(default=0.5, metadata=constraint(_unit, "in [0, 1] (fraction of particles)"))
+    resample_threshold: float = field(
+        default=0.5, metadata=constraint(unit_interval, "in [0, 1] (fraction of particles)")
+    )
     ogain: float = field(default=3.0, metadata=constraint(positive, "> 0"))
     # Update gating: an update runs once odometry has moved this far / turned this much / this much time passed.
     linear_update: float = field(default=1.0, metadata=constraint(non_negative, ">= 0 (m)"))
@@ -45,7 +43,7 @@ class SlamConfig:
     xmax: float = 10.0
     ymax: float = 10.0
     delta: float = field(default=0.05, metadata=constraint(positive, "> 0 (m per cell)"))
-    occ_thresh: float = field(default=0.1, metadata=constraint(_unit, "in [0, 1]"))  # slam_gmapping: 0.25
+    occ_thresh: float = field(default=0.1, metadata=constraint(unit_interval, "in [0, 1]"))  # slam_gmapping: 0.25
     # Localization on a saved map: spread of the initial particle cloud around the initial pose
     initial_spread_xy: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (m)"))
     initial_spread_yaw: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (rad)"))

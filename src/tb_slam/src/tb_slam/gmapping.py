@@ -166,19 +166,13 @@ class GridSlam:
         return True
 
     def _update(self, odom: np.ndarray, time: float, beams: Beams) -> None:
-        cfg, spec = self.config, self.spec
+        cfg = self.config
         poses, scores, likes, matched = kernels.match_particles(
             self.maps,
             self.map_of,
             self.poses,
             self.sensor,
-            spec.origin_x,
-            spec.origin_y,
-            spec.resolution,
-            beams.ranges,
-            beams.cos,
-            beams.sin,
-            cfg.max_urange,
+            *self._scan_args(beams),
             cfg.lskip + 1,
             cfg.kernel_size,
             cfg.sigma,
@@ -228,11 +222,12 @@ class GridSlam:
         return parent
 
     def _register(self, beams: Beams) -> None:
+        kernels.register_particles(self.maps, self.poses, self.sensor, *self._scan_args(beams))
+
+    def _scan_args(self, beams: Beams) -> tuple:
+        """The grid and the scan, in the order every kernel takes them."""
         spec = self.spec
-        kernels.register_particles(
-            self.maps,
-            self.poses,
-            self.sensor,
+        return (
             spec.origin_x,
             spec.origin_y,
             spec.resolution,

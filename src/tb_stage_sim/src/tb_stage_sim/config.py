@@ -20,6 +20,10 @@ def non_negative(x: float) -> bool:
     return x >= 0
 
 
+def unit_interval(x: float) -> bool:
+    return 0.0 <= x <= 1.0
+
+
 def constraint(check: Any, what: str) -> dict:
     return {"check": check, "what": what}
 
