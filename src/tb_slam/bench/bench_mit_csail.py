@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import time
 from pathlib import Path
 
@@ -16,7 +17,8 @@ from tb_slam.config import SlamConfig
 from tb_slam.gmapping import GridSlam
 from tb_slam.metrics import along_odometry, load_relations, relations_error
 
-DATA = Path(__file__).resolve().parents[4] / "shared" / "datasets" / "mit-csail"
+# The dataset lives beside the workspace (../shared/datasets); TB_DATASETS overrides where to look.
+DATA = Path(os.environ.get("TB_DATASETS", Path(__file__).resolve().parents[4] / "shared" / "datasets")) / "mit-csail"
 GMAPPING_PUBLISHED = 0.049  # m, Kümmerle et al. 2009 (RBPF, 50 particles)
 
 
@@ -32,6 +34,8 @@ def main() -> None:
     parser.add_argument("--map", type=Path, default=None, help="write the final map here (map_server YAML + PGM)")
     args = parser.parse_args()
 
+    if not (args.data / "mit-csail.clf").is_file():
+        parser.error(f"no mit-csail.clf in {args.data}: pass --data DIR or set TB_DATASETS")
     log = read_carmen(args.data / "mit-csail.clf")
     relations = load_relations(str(args.data / "mit-csail.relations"))
     margin = args.max_urange + 1.0

@@ -1,3 +1,4 @@
+import os
 from pathlib import Path
 
 import numpy as np
@@ -6,7 +7,7 @@ import pytest
 from tb_slam.carmen import CarmenError, read_carmen
 from tb_slam.metrics import load_relations
 
-DATA = Path(__file__).resolve().parents[5] / "shared" / "datasets" / "mit-csail"
+DATA = Path(os.environ.get("TB_DATASETS", Path(__file__).resolve().parents[5] / "shared" / "datasets")) / "mit-csail"
 
 
 def _line(n, ranges, pose, stamp):
