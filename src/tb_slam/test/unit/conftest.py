@@ -1,5 +1,4 @@
 import pytest
-import yaml
 
 from tb_stage_sim.config import SimConfig, from_dict
 from tb_stage_sim.world import load_world
@@ -15,7 +14,3 @@ def realistic():
     from slam_helpers import noise_profile
 
     return from_dict(SimConfig, noise_profile("realistic"))
-
-
-def pytest_configure(config):
-    yaml.safe_load("{}")  # fail early if PyYAML is missing

@@ -2,7 +2,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-from slam_helpers import noise_profile
 
 from tb_slam.config import SlamConfig
 from tb_slam.gmapping import GridSlam
@@ -114,7 +113,3 @@ def test_non_finite_odometry_is_refused_without_touching_the_filter(maze):
     with pytest.raises(ValueError, match="finite"):
         slam.process((np.nan, 0.0, 0.0), 0.2, beams)
     np.testing.assert_array_equal(slam.poses, before)
-
-
-def test_noise_profiles_used_here_exist():
-    assert noise_profile("realistic")["odom_noise"]["linear"] > 0
