@@ -5,7 +5,7 @@ find_package(catkin REQUIRED COMPONENTS rospy tb_msgs tb_stage_sim)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS rospy tb_msgs tb_stage_sim)
 
-catkin_install_python(PROGRAMS nodes/dql_agent_node nodes/train
+catkin_install_python(PROGRAMS nodes/dql_agent_node nodes/train nodes/record_bag
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -13,4 +13,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/ros_matches_in_process.test)
   add_rostest(test/ros_matches_in_process.test ARGS pose_frame:=odom)
+  add_rostest(test/record.test)
 endif()

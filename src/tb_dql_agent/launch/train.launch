@@ -14,6 +14,8 @@
   <arg name="cmd_vel_topic" default="/cmd_vel"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
+  <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
+  <arg name="bag" default="$(arg out)/run.bag" doc="where record:=true writes the bag"/>
 
   <include file="$(find tb_stage_sim)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -34,5 +36,8 @@
     <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="overrides" value="$(arg overrides)"/>
+  </include>
+  <include if="$(arg record)" file="$(find tb_dql_agent)/launch/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
   </include>
 </launch>

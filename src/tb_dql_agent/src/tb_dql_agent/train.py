@@ -41,6 +41,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
     p.add_argument("--evaluate", metavar="CHECKPOINT", help="greedy policy from a checkpoint, no learning")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--bag", metavar="PATH", help="also write the episodes as tb_msgs/EpisodeMetrics into a ROS bag")
     return p.parse_args(argv)
 
 
@@ -78,6 +79,12 @@ def main(argv: list[str] | None = None) -> int:
                 bar.update(len(load_checkpoint(out / "checkpoint.pt")["metrics"]))
             train(trainer, out, resume=args.resume, on_episode=progress)
         bar.close()
+        if args.bag:
+            from dataclasses import asdict
+
+            from tb_dql_agent.bags import write_episodes
+
+            print(f"train: wrote {write_episodes(args.bag, [asdict(x) for x in trainer.metrics])}")
     except (ConfigError, WorldError, CheckpointError, OSError, ValueError) as exc:
         print(f"train: {exc}", file=sys.stderr)
         return 2

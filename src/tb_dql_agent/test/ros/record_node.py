@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""A training run recorded with record:=true: the closed bag is readable by `rosbag info` and by the rosbags-based
+analysis, which rebuilds exactly the node's metrics.csv; the open (.active) bag of a running recording reads too."""
+
+import subprocess
+import tempfile
+import threading
+import unittest
+from pathlib import Path
+
+import rospy
+import rostest
+
+from tb_dql_agent import analyze
+from tb_dql_agent.bags import read_episodes
+from tb_dql_agent.trainer import FIELDS
+from tb_msgs.msg import EpisodeMetrics
+
+EPISODES = 3
+
+
+class TestRecord(unittest.TestCase):
+    def test_recorded_bag(self) -> None:
+        rospy.init_node("test_record")
+        out = Path(rospy.get_param("~out"))
+        bag = out / "run.bag"
+        last: list[EpisodeMetrics] = []
+        rospy.Subscriber("/dql/episode_metrics", EpisodeMetrics, last.append)
+        csv_path = out / "metrics.csv"
+        for _ in range(2000):  # wall time: 200 s
+            if last and last[-1].episode == EPISODES and csv_path.exists():
+                break
+            threading.Event().wait(0.1)
+        self.assertTrue(last and last[-1].episode == EPISODES, "the agent node did not finish its episodes")
+        threading.Event().wait(1.0)  # let the recorder write the last metrics message
+
+        active = Path(str(bag) + ".active")
+        self.assertTrue(active.exists(), "a running recording writes BAG.active")
+        rows, report = read_episodes(active, FIELDS)
+        self.assertTrue(report.warnings, "an open bag has no index yet: expected a warning")
+        self.assertLessEqual(len(rows), EPISODES)
+
+        subprocess.run(["rosnode", "kill", "/bag_recorder"], capture_output=True, timeout=30)
+        for _ in range(300):
+            if bag.exists() and not active.exists():
+                break
+            threading.Event().wait(0.1)
+        self.assertTrue(bag.exists(), "stopping the recorder should close the bag")
+
+        info = subprocess.run(["rosbag", "info", str(bag)], capture_output=True, text=True, timeout=60)
+        self.assertEqual(info.returncode, 0, info.stderr)
+        for topic in ("/scan", "/odom", "/cmd_vel", "/dql/episode_metrics", "/goal", "/tf"):
+            self.assertIn(topic, info.stdout)
+
+        with tempfile.TemporaryDirectory() as tmp:
+            self.assertEqual(analyze.main([str(bag), "-o", tmp]), 0)
+            rebuilt = (Path(tmp) / "00_run_episodes.csv").read_text()
+            self.assertTrue((Path(tmp) / "fig4.png").exists())
+        self.assertEqual(rebuilt, csv_path.read_text())
+
+
+if __name__ == "__main__":
+    rostest.rosrun("tb_dql_agent", "record", TestRecord)
