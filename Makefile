@@ -4,7 +4,8 @@ SHELL := /bin/bash
 ROOT := $(abspath .)
 ENV := source $(ROOT)/tools/env.sh
 OUT ?= $(ROOT)/out
-DEMO_EPISODES ?= 60
+DEMO_EPISODES ?= 150
+EVAL_EPISODES ?= 10
 
 .PHONY: setup build demo test test-core test-ros lint bench clean
 
@@ -20,7 +21,17 @@ demo: build
 	@$(ENV) && roslaunch tb_stage_sim demo.launch out:=$(OUT)/demo_maze.png 2>&1 | grep -v '^\s*$$' | tail -20 || true
 	@test -s $(OUT)/demo_maze.png && echo "demo: wrote $(OUT)/demo_maze.png"
 	@$(ENV) && python -m tb_dql_agent.train --method dynamic --episodes $(DEMO_EPISODES) --out $(OUT)/demo_train --quiet
-	@$(ENV) && python -m tb_dql_agent.results $(OUT)/demo_train -o $(OUT)/demo_train.png --smooth 5
+	@$(ENV) && roslaunch tb_dql_agent train.launch evaluate:=$(OUT)/demo_train/checkpoint.pt episodes:=$(EVAL_EPISODES) \
+		out:=$(OUT)/demo_eval record:=true 2>&1 | grep -E 'episode [0-9]+:|done' || true
+	@test -s $(OUT)/demo_eval/eval.csv || { echo "demo: the evaluation through the ROS graph wrote no eval.csv"; exit 1; }
+	@$(ENV) && python -m tb_dql_agent.analyze $(OUT)/demo_train -o $(OUT)/demo_train > $(OUT)/demo_train.log
+	@$(ENV) && python -m tb_dql_agent.analyze $(OUT)/demo_eval/run.bag -o $(OUT)/demo_eval > $(OUT)/demo_eval.log
+	@{ echo "# Demo: dynamic-ε DQL in arena_4x4"; echo; \
+	   echo "Training, $(DEMO_EPISODES) episodes in-process ($(OUT)/demo_train/fig4.png):"; echo; \
+	   grep '^|' $(OUT)/demo_train.log; echo; \
+	   echo "Greedy evaluation of its checkpoint through the ROS graph, $(EVAL_EPISODES) episodes, from the recorded bag:"; \
+	   echo; grep '^|' $(OUT)/demo_eval.log; } > $(OUT)/demo_summary.md
+	@cat $(OUT)/demo_summary.md
 
 test: build lint test-ros test-core
 
