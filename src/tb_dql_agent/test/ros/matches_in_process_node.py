@@ -3,16 +3,15 @@
 
 import csv
 import math
-import threading
 import unittest
 from pathlib import Path
 
 import rospy
 import rostest
+from agent_wait import wait_for_episodes
 
 from tb_dql_agent.config import load_config
 from tb_dql_agent.train import DEFAULT_SIM_CONFIG, build
-from tb_msgs.msg import EpisodeMetrics
 from tb_stage_sim.config import SimConfig, from_dict
 
 EPISODES = 4
@@ -22,14 +21,9 @@ class TestRosMatchesInProcess(unittest.TestCase):
     def test_same_metrics(self) -> None:
         rospy.init_node("test_ros_matches_in_process")
         out = Path(rospy.get_param("~out"))
-        last: list[EpisodeMetrics] = []
-        rospy.Subscriber("/dql/episode_metrics", EpisodeMetrics, last.append)
         csv_path = out / "metrics.csv"
-        for _ in range(2000):  # wall time: 200 s
-            if last and last[-1].episode == EPISODES and csv_path.exists():
-                break
-            threading.Event().wait(0.1)
-        self.assertTrue(last and last[-1].episode == EPISODES, "the agent node did not finish its episodes")
+        last = wait_for_episodes(out, EPISODES)
+        self.assertTrue(last, "the agent node did not finish its episodes")
         with open(csv_path) as f:
             ros_rows = list(csv.DictReader(f))
         self.assertEqual(len(ros_rows), EPISODES)

@@ -10,11 +10,11 @@ from pathlib import Path
 
 import rospy
 import rostest
+from agent_wait import wait_for_episodes
 
 from tb_dql_agent import analyze
 from tb_dql_agent.bags import read_episodes
 from tb_dql_agent.trainer import FIELDS
-from tb_msgs.msg import EpisodeMetrics
 
 EPISODES = 3
 
@@ -24,14 +24,8 @@ class TestRecord(unittest.TestCase):
         rospy.init_node("test_record")
         out = Path(rospy.get_param("~out"))
         bag = out / "run.bag"
-        last: list[EpisodeMetrics] = []
-        rospy.Subscriber("/dql/episode_metrics", EpisodeMetrics, last.append)
         csv_path = out / "metrics.csv"
-        for _ in range(2000):  # wall time: 200 s
-            if last and last[-1].episode == EPISODES and csv_path.exists():
-                break
-            threading.Event().wait(0.1)
-        self.assertTrue(last and last[-1].episode == EPISODES, "the agent node did not finish its episodes")
+        self.assertTrue(wait_for_episodes(out, EPISODES), "the agent node did not finish its episodes")
         threading.Event().wait(1.0)  # let the recorder write the last metrics message
 
         active = Path(str(bag) + ".active")
