@@ -12,7 +12,7 @@ import rospy
 import rostest
 from agent_wait import wait_for_episodes
 
-from tb_dql_agent import analyze
+from tb_dql_agent import analyze, views
 from tb_dql_agent.bags import read_episodes
 from tb_dql_agent.trainer import FIELDS
 
@@ -50,6 +50,10 @@ class TestRecord(unittest.TestCase):
             self.assertEqual(analyze.main([str(bag), "-o", tmp]), 0)
             rebuilt = (Path(tmp) / "00_run_episodes.csv").read_text()
             self.assertTrue((Path(tmp) / "fig4.png").exists())
+            # rviz-free views of the recorded episode: frames and a GIF from the bag alone
+            self.assertEqual(views.main([str(bag), "--episode", "2", "--every", "20", "-o", tmp, "--gif"]), 0)
+            self.assertGreater(len(list(Path(tmp).glob("frame_*.png"))), 1)
+            self.assertTrue((Path(tmp) / "episode.gif").stat().st_size > 0)
         self.assertEqual(rebuilt, csv_path.read_text())
 
 
