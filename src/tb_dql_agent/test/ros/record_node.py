@@ -11,6 +11,7 @@ from pathlib import Path
 import rospy
 import rostest
 from agent_wait import wait_for_episodes
+from rosgraph_msgs.msg import Log
 
 from tb_dql_agent import analyze, views
 from tb_dql_agent.bags import read_episodes
@@ -22,11 +23,16 @@ EPISODES = 3
 class TestRecord(unittest.TestCase):
     def test_recorded_bag(self) -> None:
         rospy.init_node("test_record")
+        status: list[str] = []
+        rospy.Subscriber("/rosout", Log, lambda m: status.append(m.msg) if m.name == "/dql_agent" else None)
         out = Path(rospy.get_param("~out"))
         bag = out / "run.bag"
         csv_path = out / "metrics.csv"
         self.assertTrue(wait_for_episodes(out, EPISODES), "the agent node did not finish its episodes")
         threading.Event().wait(1.0)  # let the recorder write the last metrics message
+        lines = [s for s in status if s.startswith(f"episode {EPISODES}:")]
+        self.assertTrue(lines, f"expected a status line for episode {EPISODES}, got {status[-3:]}")
+        self.assertRegex(lines[0], r"goals \d+ \(total \d+\) .* eps [\d.]+ .* takeovers 0 steps/s \d+")
 
         active = Path(str(bag) + ".active")
         self.assertTrue(active.exists(), "a running recording writes BAG.active")
