@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+from pathlib import Path
 
 import numpy as np
+import yaml
 
 from tb_slam.config import SlamConfig
 from tb_slam.gmapping import GridSlam
@@ -15,6 +17,8 @@ from tb_stage_sim.driver import MAZE_LOOP, WaypointFollower
 from tb_stage_sim.simulator import Simulator
 from tb_stage_sim.world import load_world
 
+NOISE = Path(__file__).resolve().parents[2] / "tb_stage_sim" / "config" / "noise_realistic.yaml"
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
@@ -22,9 +26,7 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=200)
     args = parser.parse_args()
     world = load_world("maze_physical")
-    sim_config = from_dict(
-        SimConfig, {"lidar": {"noise_std": 0.015, "noise_rel": 0.01}, "odom_noise": {"linear": 0.05, "angular": 0.08}}
-    )
+    sim_config = from_dict(SimConfig, yaml.safe_load(NOISE.read_text()), source=str(NOISE))
     lidar = sim_config.lidar
     # Every scan is an update, so each timed call is a full one; the default TB3 bounds (20 x 20 m, 400 x 400).
     config = dataclasses.replace(

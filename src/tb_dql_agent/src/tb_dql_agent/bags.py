@@ -54,7 +54,7 @@ def read_topic(path: str | Path, topic: str, report: BagReport | None = None) ->
             topics = sorted({c.topic for c in reader.connections})
             raise BagError(f"{path}: no topic {topic}; the bag has {topics}")
         for c in connections:
-            _register(typestore, c.msgtype, c.msgdef.data if hasattr(c.msgdef, "data") else c.msgdef, path)
+            _register(typestore, c.msgtype, c.msgdef.data, path)
         for connection, timestamp, raw in reader.messages(connections=connections):
             report.messages += 1
             yield timestamp, connection.msgtype, typestore.deserialize_ros1(raw, connection.msgtype)

@@ -66,7 +66,6 @@ GMAPPING_NAMES = {
     "maxUrange": "max_urange",
     "kernelSize": "kernel_size",
     "minimumScore": "minimum_score",
-    "occ_thresh": "occ_thresh",
 }
 # gmapping parameters that are ROS-side or have no effect on the filter as GMapping runs it.
 GMAPPING_IGNORED = {

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tb_slam.kernels import HITS, SUM_X, SUM_Y, VISITS
+from tb_slam.kernels import HITS, VISITS
 
 UNKNOWN, FREE, OCCUPIED = -1, 0, 100
 UNKNOWN_POLICIES = ("free", "occupied")
@@ -68,9 +68,7 @@ def cells_from_grid(grid: np.ndarray, occupied_threshold: int = 65, free_thresho
     cells = np.zeros((*grid.shape, 4), dtype=np.float32)
     known = (grid >= 0) & ((grid <= free_threshold) | (grid >= occupied_threshold))
     cells[known, VISITS] = 1.0
-    cells[grid >= occupied_threshold, HITS] = 1.0
-    cells[..., SUM_X] = 0.0
-    cells[..., SUM_Y] = 0.0
+    cells[grid >= occupied_threshold, HITS] = 1.0  # hit means stay 0: the cell centre
     return cells
 
 
@@ -78,10 +76,8 @@ def resample(grid: np.ndarray, spec: GridSpec, onto: GridSpec) -> np.ndarray:
     """The value of `grid` at each cell centre of `onto` (unknown outside `grid`), for comparing maps cell by cell."""
     cx = onto.origin_x + (np.arange(onto.width) + 0.5) * onto.resolution
     cy = onto.origin_y + (np.arange(onto.height) + 0.5) * onto.resolution
-    j, _ = spec.cell_of(0.0 * cy + spec.origin_x, cy)
-    _, i = spec.cell_of(cx, 0.0 * cx + spec.origin_y)
+    jj, ii = spec.cell_of(*np.meshgrid(cx, cy))  # x varies along columns, y along rows
     out = np.full((onto.height, onto.width), UNKNOWN, dtype=np.int8)
-    jj, ii = np.meshgrid(j, i, indexing="ij")
     inside = (jj >= 0) & (jj < spec.height) & (ii >= 0) & (ii < spec.width)
     out[inside] = np.asarray(grid)[jj[inside], ii[inside]]
     return out

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tb_slam.grid import FREE, OCCUPIED
-from tb_slam.motion import relative, wrap
+from tb_slam.motion import compose, relative, wrap
 
 
 def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
@@ -95,8 +95,6 @@ def along_odometry(
 ) -> np.ndarray:
     """Poses at `times`: each from the latest key pose at or before it, moved by the odometry since (GMapping
     corrects the pose only at updates; in between, odometry carries it)."""
-    from tb_slam.motion import compose
-
     k = np.clip(np.searchsorted(key_times, times, side="right") - 1, 0, len(key_times) - 1)
     return compose(key_poses[k], relative(key_odom[k], odom))
 

@@ -2,25 +2,34 @@
 
 from __future__ import annotations
 
-import socket
+import http.client
 import xmlrpc.client
 
 import rosgraph
 
 
-def node_alive(name: str, caller: str = "/tb_slam") -> bool:
+class _Transport(xmlrpc.client.Transport):
+    """An XML-RPC transport with a connect/read timeout, so a hung node cannot block the caller."""
+
+    def __init__(self, timeout: float):
+        super().__init__()
+        self.timeout = timeout
+
+    def make_connection(self, host: str) -> http.client.HTTPConnection:
+        connection = super().make_connection(host)
+        connection.timeout = self.timeout
+        return connection
+
+
+def node_alive(name: str, caller: str = "/tb_slam", timeout: float = 2.0) -> bool:
     """True while node `name` answers. The master alone cannot tell: it keeps a node's record after the process
     exits if the node had subscribed to a parameter (rospy does so for /use_sim_time)."""
     try:
         uri = rosgraph.Master(caller).lookupNode(name)
     except (rosgraph.MasterError, OSError):
         return False
-    old = socket.getdefaulttimeout()
-    socket.setdefaulttimeout(2.0)
     try:
-        code, _, _ = xmlrpc.client.ServerProxy(uri).getPid(caller)
+        code, _, _ = xmlrpc.client.ServerProxy(uri, transport=_Transport(timeout)).getPid(caller)
         return code == 1
     except (OSError, xmlrpc.client.Error):
         return False
-    finally:
-        socket.setdefaulttimeout(old)

@@ -3,6 +3,7 @@ used by benchmarks and tests (no ROS)."""
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,8 +36,6 @@ def run_tour(
     linear: float = 0.15,
     no_return: str | None = None,
 ) -> MappingRun:
-    import time
-
     sim = Simulator(world, sim_config, seed=seed)
     lidar = sim_config.lidar
     mount = (lidar.mount_x, lidar.mount_y, 0.0)

@@ -9,7 +9,7 @@ from tb_slam.grid import GridSpec, cells_from_grid, resample
 from tb_slam.metrics import ate, score_map
 from tb_slam.simrun import run_tour
 from tb_stage_sim.config import SimConfig, from_dict
-from tb_stage_sim.driver import MAZE_LOOP, MAZE_TOUR
+from tb_stage_sim.driver import MAZE_LOOP, MAZE_TOUR, WaypointFollower
 from tb_stage_sim.raster import rasterize
 from tb_stage_sim.simulator import Simulator
 
@@ -78,8 +78,6 @@ def test_localization_on_a_saved_map_tracks_the_robot(maze, realistic):
         static_map=(cells_from_grid(truth), spec),
         initial_pose=start,
     )
-    from tb_stage_sim.driver import WaypointFollower
-
     follower = WaypointFollower(MAZE_TOUR, linear=0.15)
     errors, drift = [], []
     while not follower.done:
