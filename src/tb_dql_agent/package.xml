@@ -10,6 +10,7 @@
   <depend>rospy</depend>
   <depend>tb_msgs</depend>
   <depend>tb_stage_sim</depend>
+  <exec_depend>tb_slam</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -8,16 +8,20 @@
   <arg name="out" default="$(env PWD)/runs/ros_$(arg method)_s$(arg seed)" doc="metrics.csv and checkpoint.pt"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
   <arg name="evaluate" default="" doc="path of a checkpoint: greedy evaluation instead of training"/>
+  <arg name="init_from" default="" doc="path of a checkpoint whose networks training starts from (fresh counters)"/>
   <arg name="reset" default="service" doc="between episodes: service (simulator reset), drive (DWA drive-home) or none"/>
   <arg name="assisted_replay" default="executed" doc="DWA-driven steps in replay: executed, skip or dqn"/>
   <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame (map): pose from tf frame -> base_footprint"/>
   <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind the arbiter)"/>
   <arg name="arbiter_state_topic" default="$(eval '/dwa/state' if arg('cmd_vel_topic') == '/dql/cmd_vel' else '')"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
+  <arg name="goal_source" default="world" doc="world (the simulated world's free space), list (~goals) or map (/map)"/>
+  <arg name="params" default="" doc="YAML of further node parameters (config/robot.yaml on a robot)"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
 
   <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" required="$(arg required)">
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
     <param name="config" value="$(arg config)"/>
     <param name="method" value="$(arg method)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -26,10 +30,12 @@
     <param name="out" value="$(arg out)"/>
     <param name="resume" value="$(arg resume)"/>
     <param name="evaluate" value="$(arg evaluate)"/>
+    <param name="init_from" value="$(arg init_from)"/>
     <param name="reset" value="$(arg reset)"/>
     <param name="pose_frame" value="$(arg pose_frame)"/>
     <param name="goal_frame" value="$(eval arg('pose_frame') or 'odom')"/>
     <param name="arbiter_state_topic" value="$(arg arbiter_state_topic)"/>
+    <param name="goal_source" value="$(arg goal_source)"/>
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
     <rosparam param="overrides/learner/assisted_replay" subst_value="true">$(arg assisted_replay)</rosparam>
   </node>

@@ -31,4 +31,6 @@ home_timeout: 120.0        # s (sim time)
 stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free space
 recovery_turn: 1.0         # rad/s
 recovery_time: 1.0         # s of turning once stuck
+backup_speed: 0.05         # m/s reversing when already inside the clearance (0: never reverse)
+backup_check: 0.4          # s of reversing that must leave the obstacle behind
 sync_to_clock: true        # lockstep: decide on the scan stamped "now" (false on a robot)

@@ -90,6 +90,8 @@ class Arbiter {
     pnh.param("sync_to_clock", sync_to_clock_, true);
     pnh.param("recovery_time", recovery_time_, 1.0);
     pnh.param("path_clearance", path_clearance_, 0.35);
+    pnh.param("backup_speed", backup_speed_, 0.05);
+    pnh.param("backup_check", backup_check_, 0.4);
     stuck_ = tb::StuckDetector(stuck_time_, 0.05);
 
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
@@ -290,6 +292,13 @@ class Arbiter {
     field.addMap(map_);
     field.addPoints(scanPoints(pose));
     field.build();
+    if (const auto back = tb::backUpCommand(pose, field, planner_->config().footprint, backup_speed_, backup_check_,
+                                            planner_->config().dt)) {
+      *controller = "recovery";  // backing out of the clearance: no forward arc can leave it
+      geometry_msgs::Twist out;
+      out.linear.x = back->v;
+      return out;
+    }
     if (t_now < recovery_until_) {  // keep turning toward free space for a while once stuck
       *controller = "recovery";
       return safeTurn(pose, field, recovery_w_);
@@ -457,6 +466,7 @@ class Arbiter {
   bool dwa_in_charge_ = false;
   std::atomic<bool> driving_home_{false};
   uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
+  double backup_speed_ = 0.05, backup_check_ = 0.4;
   double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
   double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
   bool sync_to_clock_ = true;

@@ -14,6 +14,15 @@ bool StuckDetector::update(double t, double d) {
   return t - since_ >= window_;
 }
 
+std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
+                                      double speed, double duration, double dt) {
+  if (speed <= 0.0 || gapAt(pose, field, footprint) > 0.0) return std::nullopt;
+  const Velocity back{-speed, 0.0};
+  const Clearance c = clearanceAlong(simulateArc(pose, back, duration, dt), field, footprint);
+  if (c.distance_to_hit < 1e9) return std::nullopt;
+  return back;
+}
+
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w) {
   int best = -1;
   double best_range = -1.0;

@@ -76,3 +76,26 @@ TEST(Stuck, DetectsNoProgressAndRecoversTowardFreeSpace) {
   EXPECT_EQ(v.v, 0.0);
   EXPECT_LT(v.w, 0.0);
 }
+
+TEST(Stuck, BacksOutOfTheClearanceOnlyWhenThatFreesTheRobot) {
+  // A wall 0.12 m ahead of the LiDAR: inside the 0.135 m sensor clearance, nothing forward is admissible.
+  const Footprint burger{0.105, -0.032, 0.135};
+  auto wall = [](double x) {
+    ObstacleField f({0, 0}, 1.0, 0.005);
+    std::vector<Point> pts;
+    for (double y = -0.9; y <= 0.9; y += 0.002) pts.push_back({x, y});
+    f.addPoints(pts);
+    f.build();
+    return f;
+  };
+  const auto ahead = wall(-0.032 + 0.12);
+  const auto back = backUpCommand({0, 0, 0}, ahead, burger, 0.05, 0.4, 0.1);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_DOUBLE_EQ(back->v, -0.05);
+  EXPECT_DOUBLE_EQ(back->w, 0.0);
+  // The same wall behind: reversing drives into it.
+  EXPECT_FALSE(backUpCommand({0, 0, 0}, wall(-0.032 - 0.12), burger, 0.05, 0.4, 0.1).has_value());
+  // Clear of everything: no reason to reverse; speed 0 disables it.
+  EXPECT_FALSE(backUpCommand({0, 0, 0}, wall(0.6), burger, 0.05, 0.4, 0.1).has_value());
+  EXPECT_FALSE(backUpCommand({0, 0, 0}, ahead, burger, 0.0, 0.4, 0.1).has_value());
+}

@@ -9,6 +9,7 @@
   <arg name="clock_rate" default="100.0" doc="realtime mode: /clock ticks per sim second"/>
   <arg name="control_period" default="0.2" doc="s of sim time per step (the LDS-01 scan period)"/>
   <arg name="cmd_vel_timeout" default="0.5" doc="realtime mode: stop when no /cmd_vel for this long (sim s)"/>
+  <arg name="services" default="true" doc="false: only a robot's bringup interface (no reset/teleport/set_goal, no contacts)"/>
   <arg name="config" default="$(find tb_stage_sim)/config/sim.yaml" doc="simulator physics and sensor model"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -24,5 +25,6 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="cmd_vel_timeout" value="$(arg cmd_vel_timeout)"/>
+    <param name="services" value="$(arg services)"/>
   </node>
 </launch>

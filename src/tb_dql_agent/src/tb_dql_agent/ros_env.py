@@ -8,11 +8,12 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 
 import numpy as np
 import rospy
 from geometry_msgs.msg import Point, PoseStamped, Twist
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
@@ -282,3 +283,39 @@ class RosEnv:
 
     def load_state_dict(self, state: dict) -> None:
         pass
+
+
+class MapGoals:
+    """Goals on the latest map from `topic` (a saved map, or the growing SLAM map): each new map replaces the
+    sampler, built in the subscriber's thread so the control loop never waits for it."""
+
+    def __init__(self, topic: str, make_sampler: Callable[[np.ndarray, float, tuple[float, float]], object]):
+        self.topic, self.make_sampler = topic, make_sampler
+        self.sampler = None
+        self.ready = threading.Event()
+        rospy.Subscriber(topic, OccupancyGrid, self._on_map, queue_size=1)
+
+    def _on_map(self, msg: OccupancyGrid) -> None:
+        from tb_slam.msg_conversion import from_occupancy_grid
+
+        try:
+            grid, spec = from_occupancy_grid(msg, rospy.resolve_name(self.topic))
+            sampler = self.make_sampler(grid, spec.resolution, (spec.origin_x, spec.origin_y))
+        except ValueError as exc:
+            level = rospy.logwarn if self.sampler is not None else rospy.logerr
+            level(f"{rospy.resolve_name(self.topic)}: no goals from this map ({exc}); keeping the previous one")
+            return
+        first = self.sampler is None
+        self.sampler = sampler
+        self.ready.set()
+        if first:
+            rospy.loginfo(f"goals from {rospy.resolve_name(self.topic)}: {sampler.describe()}")
+
+    def wait_ready(self, timeout: float) -> None:
+        if not self.ready.wait(timeout):
+            raise RuntimeError(
+                f"~goal_source is 'map' but no usable map on {rospy.resolve_name(self.topic)} within {timeout:.0f} s"
+            )
+
+    def __call__(self, rng: np.random.Generator, previous, robot):
+        return self.sampler(rng, previous, robot)

@@ -93,30 +93,3 @@ class NavigationTask:
             state = self.observe(ranges, pose)
         timeout = not collision and self.steps >= cfg.max_steps
         return state, Outcome(reward, goal_reached, collision, timeout)
-
-
-class WorldGoalSampler:
-    """Goals in a world's free space with its goal clearance, away from the previous goal and from the robot."""
-
-    def __init__(self, world, min_separation: float, min_robot_distance: float, max_tries: int = 1000):
-        self.world, self.min_separation, self.min_robot_distance = world, min_separation, min_robot_distance
-        self.max_tries = max_tries
-
-    def __call__(
-        self, rng: np.random.Generator, previous: tuple[float, float] | None, robot: tuple[float, float]
-    ) -> tuple[float, float]:
-        points = self.world.goals.points
-        for _ in range(self.max_tries):
-            if points:
-                g = points[int(rng.integers(len(points)))]
-            else:
-                g = self.world.sample_free_point(rng)
-            if previous is not None and math.dist(g, previous) < self.min_separation:
-                continue
-            if math.dist(g, robot) < self.min_robot_distance:
-                continue
-            return (float(g[0]), float(g[1]))
-        raise ValueError(
-            f"world '{self.world.name}': no goal {self.min_separation} m from the previous one and "
-            f"{self.min_robot_distance} m from the robot in {self.max_tries} draws"
-        )

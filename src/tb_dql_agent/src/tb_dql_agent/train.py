@@ -12,7 +12,7 @@ from tqdm import tqdm
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import METHODS, TrainConfig, load_config
 from tb_dql_agent.envs import SimEnv
-from tb_dql_agent.task import WorldGoalSampler
+from tb_dql_agent.goals import WorldGoalSampler
 from tb_dql_agent.trainer import Trainer, train, write_metrics_csv
 from tb_stage_sim.config import SimConfig, from_dict
 from tb_stage_sim.errors import ConfigError, WorldError
@@ -40,6 +40,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--out", required=True, help="run directory: metrics.csv, checkpoint.pt")
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
     p.add_argument("--evaluate", metavar="CHECKPOINT", help="greedy policy from a checkpoint, no learning")
+    p.add_argument("--init-from", metavar="CHECKPOINT", help="train on from another run's networks (fresh counters)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--bag", metavar="PATH", help="also write the episodes as tb_msgs/EpisodeMetrics into a ROS bag")
     return p.parse_args(argv)
@@ -77,7 +78,8 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGTERM, request_stop)
             if args.resume and (out / "checkpoint.pt").exists():
                 bar.update(len(load_checkpoint(out / "checkpoint.pt")["metrics"]))
-            train(trainer, out, resume=args.resume, on_episode=progress)
+            init = Path(args.init_from) if args.init_from else None
+            train(trainer, out, resume=args.resume, on_episode=progress, init_from=init)
         bar.close()
         if args.bag:
             from dataclasses import asdict

@@ -240,13 +240,19 @@ def train(
     out_dir: Path,
     resume: bool = False,
     on_episode: Callable[[EpisodeMetrics], None] | None = None,
+    init_from: Path | None = None,
 ) -> list[EpisodeMetrics]:
-    """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested."""
+    """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested.
+
+    init_from: start from another run's networks (a simulation checkpoint on the robot) with this run's own
+    episode counter, ε and replay; ignored when resuming this run's checkpoint."""
     cfg = trainer.config.run
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt, csv_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv"
     if resume and ckpt.exists():
         trainer.load_state_dict(load_checkpoint(ckpt), str(ckpt), resume=True)
+    elif init_from is not None:
+        trainer.load_state_dict(load_checkpoint(init_from), str(init_from), resume=False)
     write_metrics_csv(trainer.metrics, csv_path)
     started = time.monotonic()
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from tb_dql_agent.config import TaskConfig
-from tb_dql_agent.task import NavigationTask, WorldGoalSampler, yaw_reward
+from tb_dql_agent.goals import WorldGoalSampler
+from tb_dql_agent.task import NavigationTask, yaw_reward
 from tb_stage_sim.world import load_world
 
 ANGLES = 2 * math.pi / 360 * np.arange(360)

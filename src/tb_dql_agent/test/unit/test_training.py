@@ -41,6 +41,30 @@ def test_stop_and_resume_equals_uninterrupted_run(make_trainer, tmp_path):
         assert torch.equal(tensor, b["agent"]["q"][name]), name
 
 
+def test_init_from_starts_with_the_other_runs_networks_and_fresh_counters(make_trainer, tmp_path):
+    source = tmp_path / "sim"
+    train(make_trainer(run={"episodes": 3}), source)
+    saved = load_checkpoint(source / "checkpoint.pt")
+    warm = make_trainer(run={"episodes": 1})
+    captured = {}
+    original = warm.run_episode
+
+    def first_episode(*args, **kwargs):  # the weights as the first episode begins
+        captured.setdefault("q", {k: v.clone() for k, v in warm.agent.state_dict()["q"].items()})
+        return original(*args, **kwargs)
+
+    warm.run_episode = first_episode
+    metrics = train(warm, tmp_path / "robot", init_from=source / "checkpoint.pt")
+    for name, tensor in saved["agent"]["q"].items():
+        assert torch.equal(captured["q"][name], tensor), name
+    assert [m.episode for m in metrics] == [1]
+    assert metrics[0].epsilon == 1.0  # this run's exploration, not the source's decayed one
+    # A mismatched source is a clear error and nothing is written.
+    with pytest.raises(CheckpointError, match="bogus.pt"):
+        train(make_trainer(), tmp_path / "none", init_from=tmp_path / "bogus.pt")
+    assert not (tmp_path / "none" / "checkpoint.pt").exists()
+
+
 def test_stop_request_drops_only_the_unfinished_episode(make_trainer, tmp_path):
     trainer = make_trainer()
     original = trainer.env.step

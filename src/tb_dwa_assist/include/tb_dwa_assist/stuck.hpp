@@ -1,6 +1,9 @@
 // No progress toward the target for a while: the planner is in a local minimum and should recover.
 #pragma once
 
+#include <optional>
+
+#include "tb_dwa_assist/critics.hpp"
 #include "tb_dwa_assist/geometry.hpp"
 
 namespace tb_dwa_assist {
@@ -19,6 +22,13 @@ class StuckDetector {
   bool started_ = false;
   double best_ = 0.0, since_ = 0.0;
 };
+
+// Inside the clearance already (the footprint or the LiDAR disc touches), every forward arc toward the obstacle
+// is inadmissible and turning in place may not free it: reverse straight at `speed` for `duration` if that sets
+// off away from the obstacle and ends farther out (clearanceAlong's rule for touching arcs). Nothing when the robot
+// is clear or reversing would not free it.
+std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
+                                      double speed, double duration, double dt);
 
 // Turn in place toward the freest direction (largest scan range), at `w` rad/s.
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w);
