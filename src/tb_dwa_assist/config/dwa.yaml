@@ -25,6 +25,7 @@ occupied_threshold: 65     # OccupancyGrid value from which a cell is occupied (
 unknown_cells: free        # free | occupied: GMapping's -1 cells
 sensor_timeout: 0.5        # s (sim time): older scan/odom/tf -> zero velocity
 map_frame: map
+odom_frame: odom
 base_frame: base_footprint
 home_tolerance: 0.1        # m: drive_home goals with tolerance 0 (the target comes with the goal)
 home_timeout: 120.0        # s (sim time)
@@ -32,5 +33,6 @@ stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free sp
 recovery_turn: 1.0         # rad/s
 recovery_time: 1.0         # s of turning once stuck
 backup_speed: 0.05         # m/s reversing when already inside the clearance (0: never reverse)
+rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
 sync_to_clock: true        # lockstep: decide on the scan stamped "now" (false on a robot)

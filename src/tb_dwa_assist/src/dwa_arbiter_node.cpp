@@ -83,6 +83,7 @@ class Arbiter {
     unknown_ = unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied;
     pnh.param<std::string>("map_frame", map_frame_, "map");
     pnh.param<std::string>("base_frame", base_frame_, "base_footprint");
+    pnh.param<std::string>("odom_frame", odom_frame_, "odom");
     pnh.param("home_tolerance", home_tolerance_, 0.1);
     pnh.param("home_timeout", home_timeout_, 120.0);
     pnh.param("stuck_time", stuck_time_, 3.0);
@@ -91,6 +92,7 @@ class Arbiter {
     pnh.param("recovery_time", recovery_time_, 1.0);
     pnh.param("path_clearance", path_clearance_, 0.35);
     pnh.param("backup_speed", backup_speed_, 0.05);
+    pnh.param("rotate_threshold", rotate_threshold_, 1.0);
     pnh.param("backup_check", backup_check_, 0.4);
     stuck_ = tb::StuckDetector(stuck_time_, 0.05);
 
@@ -247,20 +249,27 @@ class Arbiter {
     return scan_ ? scan_->header.stamp : ros::Time(0);
   }
 
-  // The robot in the map frame at `at` (the scan's time), waiting a little in wall time for tf to catch up: in
-  // lockstep sim time stands still, so tf's own timeouts would never expire. Falls back to the latest transform.
+  // The robot in the map frame at `at` (the scan's time): odom -> base at that time composed with the latest
+  // map -> odom. SLAM's correction only changes at its updates (GMapping holds it between them), so waiting for a
+  // map -> odom dated after the scan would only add latency. odom -> base is waited for a little in wall time
+  // (in lockstep sim time stands still, so tf's own timeouts would never expire); the latest one otherwise.
   std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
     try {
-      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at); ++i) {
+      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(odom_frame_, base_frame_, at); ++i) {
         ros::WallDuration(0.005).sleep();
       }
-      if (!at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at)) at = ros::Time(0);
-      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, at);
-      if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
-        *why = "tf " + map_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
+      if (!at.isZero() && !tf_buffer_.canTransform(odom_frame_, base_frame_, at)) at = ros::Time(0);
+      const auto odom = tf_buffer_.lookupTransform(odom_frame_, base_frame_, at);
+      if ((ros::Time::now() - odom.header.stamp).toSec() > sensor_timeout_ && !odom.header.stamp.isZero()) {
+        *why = "tf " + odom_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
         return std::nullopt;
       }
-      return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
+      const auto correction = tf_buffer_.lookupTransform(map_frame_, odom_frame_, ros::Time(0));
+      const double cx = correction.transform.translation.x, cy = correction.transform.translation.y;
+      const double cyaw = tf2::getYaw(correction.transform.rotation);
+      const double ox = odom.transform.translation.x, oy = odom.transform.translation.y;
+      return tb::Pose2D{cx + std::cos(cyaw) * ox - std::sin(cyaw) * oy, cy + std::sin(cyaw) * ox + std::cos(cyaw) * oy,
+                        tb::wrapAngle(cyaw + tf2::getYaw(odom.transform.rotation))};
     } catch (const tf2::TransformException& e) {
       *why = std::string("tf: ") + e.what();
       return std::nullopt;
@@ -284,8 +293,10 @@ class Arbiter {
   }
 
   // has_goal: the target is a real goal (plan a path to it, judge progress on it); else a point ahead of the robot.
+  // rotate_first (driving home): facing away from the path, turn in place toward it before the DWA drives, as a
+  // rotation shim does; the DWA alone creeps along walls when the path starts behind the robot.
   geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller,
-                                  bool has_goal = true) {
+                                  bool has_goal = true, bool rotate_first = false) {
     const tb::Point final_target = target;
     const double t_now = ros::Time::now().toSec();
     tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
@@ -311,6 +322,16 @@ class Arbiter {
           ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
       }
       if (path_) target = tb::lookaheadPoint(*path_, {pose.x, pose.y}, lookahead_, &inflated_, inflation_ + 0.03);
+    }
+    if (rotate_first && rotate_threshold_ > 0.0) {
+      const double error = tb::wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
+      if (std::abs(error) > rotate_threshold_) {
+        const geometry_msgs::Twist turn = safeTurn(pose, field, std::copysign(recovery_turn_, error));
+        if (turn.angular.z != 0.0) {
+          *controller = "rotate";
+          return turn;
+        }
+      }
     }
     const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
     const tb::DwaResult r = planner_->plan(pose, current, target, field);
@@ -428,7 +449,7 @@ class Arbiter {
       }
       if (fresh) {
         std::string controller = "drive_home";
-        out = dwaCommand(*pose, target, &controller);
+        out = dwaCommand(*pose, target, &controller, true, true);
         state.reason = controller;
       } else {
         state.reason = why;
@@ -466,7 +487,7 @@ class Arbiter {
   bool dwa_in_charge_ = false;
   std::atomic<bool> driving_home_{false};
   uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
-  double backup_speed_ = 0.05, backup_check_ = 0.4;
+  double backup_speed_ = 0.05, backup_check_ = 0.4, rotate_threshold_ = 1.0;
   double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
   double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
   bool sync_to_clock_ = true;
@@ -474,7 +495,7 @@ class Arbiter {
   double recovery_time_ = 1.0, recovery_until_ = 0.0, recovery_w_ = 0.0;
   int occupied_threshold_;
   tb::UnknownPolicy unknown_;
-  std::string map_frame_, base_frame_;
+  std::string map_frame_, odom_frame_, base_frame_;
 };
 
 int main(int argc, char** argv) {

@@ -12,6 +12,7 @@ from collections.abc import Callable
 
 import numpy as np
 import rospy
+import tf2_ros
 from geometry_msgs.msg import Point, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
@@ -70,6 +71,7 @@ class RosEnv:
 
             self.drive_client = actionlib.SimpleActionClient(drive_home_action, DriveHomeAction)
         self.drive_failures = 0
+        self.drive_resets = 0
         self.arbiter_states: dict[int, ArbiterState] = {}
         self.use_arbiter = bool(arbiter_state_topic)
         if self.use_arbiter:
@@ -77,11 +79,9 @@ class RosEnv:
         self.reset_service = reset_service
         self.set_goal_proxy = rospy.ServiceProxy(set_goal_service, SetGoal) if set_goal_service else None
         self._last_stamp = rospy.Time(0)
-        # Pose from /odom (simulation) or from tf pose_frame -> base_frame (e.g. "map" when SLAM runs).
+        # Pose from /odom (simulation), or /odom corrected by tf pose_frame -> odom (e.g. "map" when SLAM runs).
         self.pose_frame, self.base_frame = pose_frame, base_frame
         if pose_frame:
-            import tf2_ros
-
             self.tf_buffer = tf2_ros.Buffer()
             self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
 
@@ -126,6 +126,9 @@ class RosEnv:
             if self.cmd_pub.get_num_connections() > 0:
                 break
             threading.Event().wait(0.05)
+        child = self.odom[-1].child_frame_id
+        if child and child != self.base_frame:
+            rospy.logwarn(f"/odom: child_frame_id is '{child}', expected ~base_frame '{self.base_frame}'")
         if self.drive_client is not None and not self.drive_client.wait_for_server(rospy.Duration(timeout)):
             raise RuntimeError("~reset is 'drive' but no drive_home action server answered (is dwa_arbiter running?)")
         elif self.reset_proxy is not None and self.drive_client is None:
@@ -159,26 +162,29 @@ class RosEnv:
         if ranges.shape != (self.beams,):
             raise ScanError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
         if self.pose_frame:
-            return ranges, self._tf_pose(t), collided
+            return ranges, self._tf_pose(odom), collided
         p = odom.pose.pose
         return ranges, (p.position.x, p.position.y, yaw_of(p.orientation)), collided
 
-    def _tf_pose(self, stamp: rospy.Time) -> Pose:
-        """The robot in pose_frame at the scan's time; the latest transform if that time is not available in 1 s."""
-        at = stamp
-        for _ in range(20):  # wall time: in lockstep, sim time stands still while we wait
-            if self.tf_buffer.can_transform(self.pose_frame, self.base_frame, at):
+    def _tf_pose(self, odom: Odometry) -> Pose:
+        """The robot in pose_frame: the odometry pose of the scan's instant composed with the latest pose_frame ->
+        odom. SLAM's correction changes only at its updates (GMapping holds it between them), so waiting for one
+        dated after the scan would add latency and change nothing."""
+        frame = odom.header.frame_id or "odom"
+        # Wall time, and only until the first correction arrives: in lockstep nothing moves while we wait.
+        for _ in range(40):
+            if self.tf_buffer.can_transform(self.pose_frame, frame, rospy.Time(0)):
                 break
             threading.Event().wait(0.05)
-        else:
-            rospy.logwarn_throttle(
-                10.0,
-                f"tf {self.pose_frame} -> {self.base_frame} at {stamp.to_sec():.3f}: "
-                "not available, using the latest",
-            )
-            at = rospy.Time(0)
-        t = self.tf_buffer.lookup_transform(self.pose_frame, self.base_frame, at).transform
-        return t.translation.x, t.translation.y, yaw_of(t.rotation)
+        try:
+            t = self.tf_buffer.lookup_transform(self.pose_frame, frame, rospy.Time(0)).transform
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
+            raise RuntimeError(f"tf {self.pose_frame} -> {frame} (is SLAM running?): {exc}") from None
+        cx, cy, cyaw = t.translation.x, t.translation.y, yaw_of(t.rotation)
+        p = odom.pose.pose
+        ox, oy = p.position.x, p.position.y
+        yaw = math.atan2(math.sin(cyaw + yaw_of(p.orientation)), math.cos(cyaw + yaw_of(p.orientation)))
+        return cx + math.cos(cyaw) * ox - math.sin(cyaw) * oy, cy + math.sin(cyaw) * ox + math.cos(cyaw) * oy, yaw
 
     def _latest_stamp(self) -> rospy.Time:
         with self.cond:
@@ -234,6 +240,12 @@ class RosEnv:
             self.drive_client.cancel_goal()  # or the arbiter keeps ignoring the DQN
             threading.Event().wait(0.5)
         result = self.drive_client.get_result()
+        for _ in range(20):  # the status can report the end before the result message has arrived
+            if result is not None:
+                break
+            threading.Event().wait(0.05)
+            result = self.drive_client.get_result()
+        self.drive_resets += 1
         if result is not None and result.success:
             return True
         self.drive_failures += 1
