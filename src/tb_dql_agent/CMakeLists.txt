@@ -5,7 +5,7 @@ find_package(catkin REQUIRED COMPONENTS rospy tb_msgs tb_stage_sim)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS rospy tb_msgs tb_stage_sim)
 
-catkin_install_python(PROGRAMS nodes/dql_agent_node nodes/train nodes/record_bag
+catkin_install_python(PROGRAMS nodes/dql_agent_node nodes/train nodes/record_bag nodes/live_view
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

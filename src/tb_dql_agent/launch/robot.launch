@@ -18,6 +18,8 @@
   <arg name="takeover_distance" default="0.17" doc="m: the DWA drives when the closest obstacle is this close"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {task: {max_steps: 300}}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
+  <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
+  <arg name="view_period" default="2.0"/>
   <arg name="bag" default="$(arg out)/run.bag"/>
   <arg name="use_sim_time" default="false" doc="true only when the bringup is a simulator or a bag with /clock"/>
 
@@ -60,6 +62,12 @@
     <arg name="cmd_vel_topic" value="/dql/cmd_vel"/>
     <arg name="required" value="false"/>
     <arg name="overrides" value="$(arg overrides)"/>
+  </include>
+  <include if="$(arg view)" file="$(find tb_dql_agent)/launch/live_view.launch">
+    <arg name="out" value="$(arg out)/view"/>
+    <arg name="period" value="$(arg view_period)"/>
+    <arg name="world" value=""/>
+    <arg name="pose_frame" value="map"/>
   </include>
   <include if="$(arg record)" file="$(find tb_dql_agent)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>

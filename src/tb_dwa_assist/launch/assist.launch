@@ -13,6 +13,8 @@
   <arg name="required" default="true"/>
   <arg name="overrides" default="{}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
+  <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
+  <arg name="view_period" default="2.0"/>
   <arg name="bag" default="$(arg out)/run.bag" doc="where record:=true writes the bag"/>
 
   <arg name="map_source" default="world"
@@ -52,6 +54,12 @@
     <arg name="pose_frame" value="$(arg pose_frame)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="overrides" value="$(arg overrides)"/>
+  </include>
+  <include if="$(arg view)" file="$(find tb_dql_agent)/launch/live_view.launch">
+    <arg name="out" value="$(arg out)/view"/>
+    <arg name="period" value="$(arg view_period)"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="pose_frame" value="$(arg pose_frame)"/>
   </include>
   <include if="$(arg record)" file="$(find tb_dql_agent)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>

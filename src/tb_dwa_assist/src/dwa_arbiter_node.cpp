@@ -10,6 +10,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DriveHomeAction.h>
+#include <tb_msgs/DwaCandidates.h>
 #include <tf2/utils.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -98,6 +99,7 @@ class Arbiter {
 
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
+    candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
     ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     map_sub_ = nh.subscribe("map", 1, &Arbiter::onMap, this);
     scan_sub_ = nh.subscribe("scan", 5, &Arbiter::onScan, this, fast);
@@ -335,6 +337,7 @@ class Arbiter {
     }
     const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
     const tb::DwaResult r = planner_->plan(pose, current, target, field);
+    publishCandidates(pose, target, r);
     geometry_msgs::Twist out;
     // Progress is judged on the final target: the look-ahead point moves with the robot.
     const bool stuck = has_goal && stuck_.update(t_now, std::hypot(final_target.x - pose.x, final_target.y - pose.y));
@@ -372,6 +375,27 @@ class Arbiter {
       }
     }
     return out;
+  }
+
+  // For views (live_view, bags): every scored arc, so where the DWA looked and what it chose can be drawn.
+  void publishCandidates(const tb::Pose2D& pose, const tb::Point& target, const tb::DwaResult& r) {
+    if (candidates_pub_.getNumSubscribers() == 0) return;
+    tb_msgs::DwaCandidates msg;
+    msg.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
+    msg.header.frame_id = map_frame_;
+    msg.start.x = pose.x;
+    msg.start.y = pose.y;
+    msg.start.theta = pose.yaw;
+    msg.horizon = planner_->config().horizon;
+    for (const auto& c : r.candidates) {
+      msg.v.push_back(c.vel.v);
+      msg.w.push_back(c.vel.w);
+      msg.admissible.push_back(c.admissible);
+    }
+    msg.best = r.found ? r.best : -1;
+    msg.target.x = target.x;
+    msg.target.y = target.y;
+    candidates_pub_.publish(msg);
   }
 
   void publish(const geometry_msgs::Twist& out, tb_msgs::ArbiterState& state) {
@@ -468,7 +492,7 @@ class Arbiter {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   actionlib::SimpleActionServer<tb_msgs::DriveHomeAction> action_;
-  ros::Publisher cmd_pub_, state_pub_;
+  ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_;
   std::optional<tb::DwaPlanner> planner_;
   std::mutex mutex_;

@@ -159,11 +159,13 @@ def read_episodes(path: str | Path, fields: list[str], topic: str = METRICS_TOPI
 
 
 # --- writing -----------------------------------------------------------------------------------------------------
-def episode_typestore():
-    """The typestore with tb_msgs/EpisodeMetrics from the workspace's .msg file."""
+def tb_typestore():
+    """ROS 1 Noetic's types plus every tb_msgs message, from the workspace's .msg files."""
     typestore = get_typestore(Stores.ROS1_NOETIC)
-    text = (MSG_DIR / "EpisodeMetrics.msg").read_text()
-    typestore.register(get_types_from_msg(text, METRICS_TYPE))
+    types = {}
+    for path in sorted(MSG_DIR.glob("*.msg")):
+        types.update(get_types_from_msg(path.read_text(), f"tb_msgs/msg/{path.stem}"))
+    typestore.register(types)
     return typestore
 
 
@@ -172,7 +174,7 @@ def write_episodes(path: str | Path, rows: list[dict], stamps_ns: list[int] | No
     path = Path(path)
     if path.exists():
         path.unlink()  # rosbags refuses to overwrite
-    typestore = episode_typestore()
+    typestore = tb_typestore()
     cls = typestore.types[METRICS_TYPE]
     header_cls = typestore.types["std_msgs/msg/Header"]
     time_cls = typestore.types["builtin_interfaces/msg/Time"]

@@ -23,6 +23,7 @@ from tb_dql_agent.envs import StepResult
 from tb_dql_agent.observation import ScanError
 from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
+from tb_stage_sim.kinematics import compose_pose
 from tb_stage_sim.kinematics import yaw_from_quaternion as yaw_of
 
 Pose = tuple[float, float, float]
@@ -180,11 +181,9 @@ class RosEnv:
             t = self.tf_buffer.lookup_transform(self.pose_frame, frame, rospy.Time(0)).transform
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
             raise RuntimeError(f"tf {self.pose_frame} -> {frame} (is SLAM running?): {exc}") from None
-        cx, cy, cyaw = t.translation.x, t.translation.y, yaw_of(t.rotation)
         p = odom.pose.pose
-        ox, oy = p.position.x, p.position.y
-        yaw = math.atan2(math.sin(cyaw + yaw_of(p.orientation)), math.cos(cyaw + yaw_of(p.orientation)))
-        return cx + math.cos(cyaw) * ox - math.sin(cyaw) * oy, cy + math.sin(cyaw) * ox + math.cos(cyaw) * oy, yaw
+        correction = (t.translation.x, t.translation.y, yaw_of(t.rotation))
+        return compose_pose(correction, (p.position.x, p.position.y, yaw_of(p.orientation)))
 
     def _latest_stamp(self) -> rospy.Time:
         with self.cond:

@@ -58,3 +58,11 @@ def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
 def yaw_from_quaternion(q) -> float:
     """Yaw of anything with x, y, z, w attributes (geometry_msgs/Quaternion, or the tuple's names)."""
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def compose_pose(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple[float, float, float]:
+    """a ∘ b for SE(2) poses (x, y, yaw): b given in a's frame, returned in a's parent frame."""
+    ax, ay, ath = a
+    bx, by, bth = b
+    c, s = math.cos(ath), math.sin(ath)
+    return ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle(ath + bth)
