@@ -15,11 +15,13 @@
   <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind the arbiter)"/>
   <arg name="arbiter_state_topic" default="$(eval '/dwa/state' if arg('cmd_vel_topic') == '/dql/cmd_vel' else '')"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
+  <arg name="respawn" default="false" doc="restart the agent if it dies (with resume:=true it continues the run)"/>
   <arg name="goal_source" default="world" doc="world (the simulated world's free space), list (~goals) or map (/map)"/>
   <arg name="params" default="" doc="YAML of further node parameters (config/robot.yaml on a robot)"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
 
-  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" required="$(arg required)">
+  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" required="$(arg required)"
+        respawn="$(arg respawn)" respawn_delay="1">
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
     <param name="config" value="$(arg config)"/>
@@ -36,6 +38,8 @@
     <param name="goal_frame" value="$(eval arg('pose_frame') or 'odom')"/>
     <param name="arbiter_state_topic" value="$(arg arbiter_state_topic)"/>
     <param name="goal_source" value="$(arg goal_source)"/>
+    <!-- A respawned agent that finds its run complete must not exit (roslaunch would start it again). -->
+    <param name="on_done" value="$(eval 'wait' if str(arg('respawn')).lower() == 'true' else 'exit')"/>
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
     <rosparam param="overrides/learner/assisted_replay" subst_value="true">$(arg assisted_replay)</rosparam>
   </node>

@@ -13,6 +13,7 @@
   <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame: pose from tf frame -> base_footprint"/>
   <arg name="cmd_vel_topic" default="/cmd_vel"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
+  <arg name="respawn" default="false" doc="restart the agent if it dies; with resume:=true it continues the run"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
   <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
@@ -37,6 +38,7 @@
     <arg name="pose_frame" value="$(arg pose_frame)"/>
     <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
     <arg name="required" value="$(arg required)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
     <arg name="overrides" value="$(arg overrides)"/>
   </include>
   <include if="$(arg view)" file="$(find tb_dql_agent)/launch/live_view.launch">

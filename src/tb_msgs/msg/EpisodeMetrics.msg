@@ -15,5 +15,6 @@ float64 loss
 uint32 total_goals
 uint64 env_steps
 uint32 assisted_steps     # steps driven by another controller (DWA arbiter); 0 without one
+uint32 takeovers          # times that controller took over from the DQN (runs of assisted steps)
 string method
 int64 seed

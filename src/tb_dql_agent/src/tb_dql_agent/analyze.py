@@ -58,10 +58,11 @@ def arm_of(columns: dict[str, np.ndarray]) -> str:
 
 def plot_fig6(runs: dict[str, list[dict[str, np.ndarray]]], out: Path) -> Path:
     """Fig. 6: cumulative goals per episode per arm, with collisions and DWA-driven steps per episode."""
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    fig, axes = plt.subplots(1, 4, figsize=(19, 4))
     panels = [
         ("total_goals", "cumulative goals"),
         ("collision", "collisions per episode"),
+        ("takeovers", "DWA takeovers per episode"),
         ("assisted_steps", "DWA steps per episode"),
     ]
     for ax, (key, title) in zip(axes, panels, strict=True):
@@ -70,7 +71,8 @@ def plot_fig6(runs: dict[str, list[dict[str, np.ndarray]]], out: Path) -> Path:
             mean, lo, hi = mean_ci(series)
             x = np.arange(1, len(mean) + 1)
             line = ax.plot(x, mean, label=f"{arm} (n={len(arm_runs)})")[0]
-            ax.fill_between(x, np.maximum(lo, 0.0), hi, color=line.get_color(), alpha=0.2, lw=0)
+            top = 1.0 if key == "collision" else np.inf  # a 0/1 per episode: the interval is clipped to [0, 1]
+            ax.fill_between(x, np.maximum(lo, 0.0), np.minimum(hi, top), color=line.get_color(), alpha=0.2, lw=0)
         ax.set_title(title)
         ax.set_xlabel("episode")
         ax.grid(alpha=0.3)

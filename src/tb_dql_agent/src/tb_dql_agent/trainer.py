@@ -49,6 +49,7 @@ class EpisodeMetrics:
     method: str
     seed: int
     assisted_steps: int = 0  # steps another controller drove (DWA arbiter)
+    takeovers: int = 0  # times another controller took over from the DQN (runs of assisted steps)
 
 
 FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
@@ -100,7 +101,8 @@ class Trainer:
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
         self.env.set_goal(self.task.goal)
         self.violations.reset()
-        goals = violations = steps = assisted = 0
+        goals = violations = steps = assisted = takeovers = 0
+        was_assisted = False
         assigned = 1
         episode_return = 0.0
         loss_sum, updates = torch.zeros(()), 0
@@ -122,7 +124,9 @@ class Trainer:
             stored = action
             if step.assisted:
                 assisted += 1
+                takeovers += not was_assisted
                 stored = self._assisted_action(action, step.executed)
+            was_assisted = step.assisted
             if self.learn:
                 if stored is None:
                     continues = False  # the skipped step breaks the chain of shared observations
@@ -163,6 +167,7 @@ class Trainer:
             method=cfg.exploration.method,
             seed=cfg.run.seed,
             assisted_steps=assisted,
+            takeovers=takeovers,
         )
         self.metrics.append(m)
         return m

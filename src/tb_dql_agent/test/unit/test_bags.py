@@ -30,6 +30,7 @@ def _rows(n=6, method="dynamic", assisted=0):
             "method": method,
             "seed": 4,
             "assisted_steps": assisted,
+            "takeovers": 1 if assisted else 0,
         }
         for i in range(1, n + 1)
     ]

@@ -1,4 +1,5 @@
 import csv
+import dataclasses
 
 import pytest
 import torch
@@ -174,3 +175,20 @@ def test_assisted_steps_in_replay(make_trainer, mode, expected):
     trainer = make_trainer(learner={"assisted_replay": mode})
     # The DWA turned right at 1.2 rad/s where the DQN chose straight: nearest action is -1.5 rad/s (index 4).
     assert trainer._assisted_action(2, (0.1, -1.2)) == expected
+
+
+def test_takeovers_count_runs_of_assisted_steps(make_trainer):
+    trainer = make_trainer(run={"episodes": 1})
+    original, calls = trainer.env.step, {"n": 0}
+
+    def step(action):
+        calls["n"] += 1
+        result = original(action)
+        if calls["n"] in (3, 4, 5, 8):  # two takeovers: steps 3-5 and step 8
+            return dataclasses.replace(result, assisted=True, executed=(0.1, 0.5))
+        return result
+
+    trainer.env.step = step
+    m = trainer.run_episode()
+    assert m.steps >= 8
+    assert (m.assisted_steps, m.takeovers) == (4, 2)
