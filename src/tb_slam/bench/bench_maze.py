@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--tour", default="maze_loop", choices=sorted(TOURS))
     parser.add_argument("--particles", type=int, default=30)
+    parser.add_argument("--free-margin", type=float, help="override slam free_margin (m)")
     args = parser.parse_args()
     world = load_world("maze_physical")
     sim_config = from_dict(SimConfig, yaml.safe_load(NOISE.read_text()), source=str(NOISE))
@@ -33,8 +35,11 @@ def main() -> None:
     spec = GridSpec(ox, oy, 0.05, truth.shape[1], truth.shape[0])
     j, i = spec.cell_of(0.0, 0.0)
     rows = []
+    config = SlamConfig(particles=args.particles)
+    if args.free_margin is not None:
+        config = dataclasses.replace(config, free_margin=args.free_margin)
     for seed in range(args.seeds):
-        run = run_tour(world, TOURS[args.tour], SlamConfig(particles=args.particles), sim_config, seed=seed)
+        run = run_tour(world, TOURS[args.tour], config, sim_config, seed=seed)
         s = score_map(resample(run.slam.occupancy(), run.slam.spec, spec), truth, (int(j), int(i)), core=core)
         drift = np.hypot(*(run.odom[:, :2] - run.truth[:, :2]).T)
         rows.append(

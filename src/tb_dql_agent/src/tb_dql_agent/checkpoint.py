@@ -22,16 +22,22 @@ def save_checkpoint(state: dict, path: str | Path) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
-            torch.save({"format": FORMAT, **state}, f)
+            try:
+                torch.save({"format": FORMAT, **state}, f)
+            except RuntimeError:
+                # torch's zip writer reports a refused write (full disk, file size limit) as a RuntimeError
+                # about stream positions; one more byte written directly gives the system's own reason.
+                f.write(b"\0")
+                f.flush()
+                raise
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException as exc:
         Path(tmp).unlink(missing_ok=True)
-        if isinstance(exc, OSError):
-            raise CheckpointError(
-                f"{path}: could not write checkpoint: {exc.strerror or exc}; previous one kept"
-            ) from None
+        if isinstance(exc, OSError | RuntimeError):
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)[:200]
+            raise CheckpointError(f"{path}: could not write checkpoint: {reason}; previous one kept") from None
         raise
     dir_fd = os.open(path.parent, os.O_RDONLY)
     try:

@@ -192,3 +192,39 @@ def test_takeovers_count_runs_of_assisted_steps(make_trainer):
     m = trainer.run_episode()
     assert m.steps >= 8
     assert (m.assisted_steps, m.takeovers) == (4, 2)
+
+
+def _limit_file_size(limit: int):
+    def apply() -> None:  # in the child: writes past `limit` bytes fail with EFBIG, as a full disk fails them
+        import resource
+        import signal
+
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+def test_a_refused_checkpoint_write_is_one_error_and_keeps_the_previous_one(tmp_path):
+    import subprocess
+    import sys
+
+    import yaml
+
+    config = tmp_path / "small.yaml"
+    config.write_text(yaml.safe_dump({"learner": {"replay_capacity": 5000}, "task": {"max_steps": 20}}))
+    out = tmp_path / "run"
+    args = [sys.executable, "-m", "tb_dql_agent.train", "--config", str(config), "--out", str(out), "--quiet"]
+    assert subprocess.run([*args, "--episodes", "1"], capture_output=True).returncode == 0
+    before = (out / "checkpoint.pt").read_bytes()
+    # The checkpoint is ~300 kB: with files capped at 64 kB its write fails, the metrics CSV's do not.
+    run = subprocess.run(
+        [*args, "--episodes", "2", "--resume"], capture_output=True, text=True, preexec_fn=_limit_file_size(65536)
+    )
+    assert run.returncode == 2
+    err = run.stderr.strip().splitlines()
+    assert len(err) == 1 and "could not write checkpoint" in err[0] and "previous one kept" in err[0], run.stderr
+    assert (out / "checkpoint.pt").read_bytes() == before
+    assert "File too large" in err[0]  # the system's reason, not the serializer's
+    assert len(load_checkpoint(out / "checkpoint.pt")["metrics"]) == 1
+    assert not list(out.glob(".checkpoint.pt.*.tmp")), "a partial temporary file was left behind"

@@ -222,7 +222,7 @@ class GridSlam:
         return parent
 
     def _register(self, beams: Beams) -> None:
-        kernels.register_particles(self.maps, self.poses, self.sensor, *self._scan_args(beams))
+        kernels.register_particles(self.maps, self.poses, self.sensor, *self._scan_args(beams), self.config.free_margin)
 
     def _scan_args(self, beams: Beams) -> tuple:
         """The grid and the scan, in the order every kernel takes them."""

@@ -234,9 +234,14 @@ def register_scan(
     cos_a: np.ndarray,
     sin_a: np.ndarray,
     max_urange: float,
+    free_margin: float = 0.0,
 ) -> None:
     """ScanMatcher::registerScan: every cell a beam crosses gets a visit; its endpoint cell gets a hit (and the hit
-    point) if the beam is shorter than max_urange, otherwise the beam is cut there and only clears."""
+    point) if the beam is shorter than max_urange, otherwise the beam is cut there and only clears.
+
+    free_margin > 0 (not GMapping): a returning beam does not visit the cells whose centre lies within that distance
+    of its endpoint. A return read a little long (range noise) passes the face cell of the wall it hit; counted as a
+    visit without a hit, that cell drifts toward free."""
     h, w = cells.shape[0], cells.shape[1]
     inv = 1.0 / res
     cl, sl = math.cos(lth), math.sin(lth)
@@ -260,9 +265,12 @@ def register_scan(
         sj = 1 if j0 < j1 else -1
         err = di + dj
         i, j = i0, j0
+        margin2 = free_margin * free_margin if hit else -1.0
         while i != i1 or j != j1:
             if 0 <= i < w and 0 <= j < h:
-                cells[j, i, VISITS] += 1.0
+                cx, cy = ox + (i + 0.5) * res - hx, oy + (j + 0.5) * res - hy
+                if cx * cx + cy * cy > margin2:
+                    cells[j, i, VISITS] += 1.0
             e2 = 2 * err
             if e2 >= dj:
                 err += dj
@@ -289,8 +297,9 @@ def register_particles(
     cos_a: np.ndarray,
     sin_a: np.ndarray,
     max_urange: float,
+    free_margin: float = 0.0,
 ) -> None:
     """Register the scan into every particle's map (maps[k] belongs to poses[k])."""
     for k in prange(poses.shape[0]):
         lx, ly, lth = laser_pose(poses[k, 0], poses[k, 1], poses[k, 2], sensor[0], sensor[1], sensor[2])
-        register_scan(maps[k], ox, oy, res, lx, ly, lth, ranges, cos_a, sin_a, max_urange)
+        register_scan(maps[k], ox, oy, res, lx, ly, lth, ranges, cos_a, sin_a, max_urange, free_margin)

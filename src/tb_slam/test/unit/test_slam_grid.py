@@ -7,10 +7,10 @@ from tb_slam.grid import FREE, OCCUPIED, UNKNOWN, GridSpec, binary, cells_from_g
 SPEC = GridSpec.from_bounds(0.0, 0.0, 1.0, 1.0, 0.1)
 
 
-def _register(cells, ranges, angles, pose=(0.05, 0.55, 0.0), max_urange=3.0):
+def _register(cells, ranges, angles, pose=(0.05, 0.55, 0.0), max_urange=3.0, free_margin=0.0):
     r = np.asarray(ranges, dtype=np.float64)
     a = np.asarray(angles, dtype=np.float64)
-    kernels.register_scan(cells, 0.0, 0.0, 0.1, *pose, r, np.cos(a), np.sin(a), max_urange)
+    kernels.register_scan(cells, 0.0, 0.0, 0.1, *pose, r, np.cos(a), np.sin(a), max_urange, free_margin)
 
 
 def test_a_beam_clears_the_cells_it_crosses_and_hits_its_endpoint():
@@ -23,6 +23,17 @@ def test_a_beam_clears_the_cells_it_crosses_and_hits_its_endpoint():
     assert row[7:, 0].sum() == 0
     grid = ternary(cells)
     assert grid[5, 6] == OCCUPIED and (grid[5, :6] == FREE).all() and grid[0, 0] == UNKNOWN
+
+
+def test_free_margin_spares_the_cells_next_to_a_return_but_not_a_max_range_beam():
+    cells = SPEC.empty_cells()
+    # Endpoint 0.67 in cell 6; cell 5's centre (0.55) is 0.12 m from it, cell 4's 0.22 m.
+    _register(cells, [0.62], [0.0], free_margin=0.15)
+    assert cells[5, :6, 0].tolist() == [1, 1, 1, 1, 1, 0]  # the face-adjacent cell is not cleared
+    assert cells[5, 6, 0] == 1 and cells[5, 6, 1] == 1  # the hit itself is unchanged
+    cut = SPEC.empty_cells()
+    _register(cut, [0.9], [0.0], max_urange=0.5, free_margin=0.15)  # no return: clears up to the cut
+    assert cut[5, :5, 0].tolist() == [1, 1, 1, 1, 1]
 
 
 def test_beams_at_max_urange_only_clear_and_skipped_beams_do_nothing():
