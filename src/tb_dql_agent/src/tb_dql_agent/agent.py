@@ -35,9 +35,9 @@ class DQNAgent:
 
     @torch.no_grad()
     def greedy(self, obs: np.ndarray) -> int:
-        self._obs[0] = torch.from_numpy(obs)
         if self.fused is not None:
-            return int(self.fused.forward(self.fused.q_layers, self._obs).argmax(dim=1).item())
+            return self.fused.greedy(obs)
+        self._obs[0] = torch.from_numpy(obs)
         self.q.eval()  # acting never uses dropout
         return int(self.q(self._obs).argmax(dim=1).item())
 
@@ -49,13 +49,13 @@ class DQNAgent:
     def update(
         self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
     ) -> float:
+        if self.fused is not None:
+            loss = self.fused(obs, action, reward, next_obs, done)
+            self._count_update()
+            return loss
         obs_t, next_t = torch.from_numpy(obs), torch.from_numpy(next_obs)
         act_t = torch.from_numpy(action)
         rew_t, done_t = torch.from_numpy(reward), torch.from_numpy(done)
-        if self.fused is not None:
-            loss = self.fused(obs_t, act_t, rew_t, next_t, done_t)
-            self._count_update()
-            return loss
         with torch.no_grad():  # targets in eval mode, as the actions were chosen
             if self.config.double_dqn:
                 self.q.eval()
@@ -91,3 +91,5 @@ class DQNAgent:
         self.target.load_state_dict(state["target"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.updates = int(state["updates"])
+        if self.fused is not None:
+            self.fused.refresh()  # the optimizer's state tensors were replaced

@@ -1,15 +1,17 @@
 """The DQN update of the default learner (Fig. 2 network, RMSprop) written out with hand-derived gradients.
 
-At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch and
-torch.optim's bookkeeping cost more than the arithmetic. This is the same computation done with a dozen fused
-ops: forward, TD target, backward through the three layers and dropout, RMSprop. It reads and writes the very
-parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints, resume and
-the target sync do not know which path ran. The dropout mask is drawn exactly as torch's CPU dropout draws it
-(bernoulli_(1 - p) on a tensor of the activations' shape), so both paths consume the same random numbers.
+At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch,
+torch.optim's bookkeeping and even torch's per-op dispatch cost more than the arithmetic. This is the same
+computation in plain numpy on views of the torch tensors: forward, TD target, backward through the three layers
+and dropout, RMSprop. It reads and writes the very parameters and the optimizer's state (`square_avg`, `step`) that
+the autograd path uses, so checkpoints, resume and the target sync do not know which path ran. The dropout mask is
+drawn by torch exactly as its CPU dropout draws it (bernoulli_(1 - p) on a tensor of the activations' shape), so
+both paths consume the same random numbers.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -33,6 +35,19 @@ def _layers(network: QNetwork) -> list[nn.Linear]:
     return [network.body[0], network.body[2], network.head]
 
 
+def _views(layers: list[nn.Linear]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(weight, bias) of each layer as numpy arrays sharing the tensors' memory."""
+    return [(layer.weight.detach().numpy(), layer.bias.detach().numpy()) for layer in layers]
+
+
+def forward(layers: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -> np.ndarray:
+    """Eval-mode Q-values (dropout is the identity) for a batch or a single observation."""
+    (w1, b1), (w2, b2), (w3, b3) = layers
+    h = np.maximum(x @ w1.T + b1, 0.0)
+    h = np.maximum(h @ w2.T + b2, 0.0)
+    return h @ w3.T + b3
+
+
 class FusedUpdate:
     def __init__(
         self,
@@ -43,74 +58,83 @@ class FusedUpdate:
         loss: str,
         double_dqn: bool = False,
     ):
-        self.q_layers, self.target_layers = _layers(q), _layers(target)
-        self.params = [t for layer in self.q_layers for t in (layer.weight, layer.bias)]
+        self.q, self.target = q, target
+        self.params = [t for layer in _layers(q) for t in (layer.weight, layer.bias)]
         self.optimizer = optimizer
         self.gamma, self.huber, self.double_dqn = gamma, loss == "huber", double_dqn
         self.keep = 1.0 - q.body[4].p
+        self._mask: torch.Tensor | None = None
+        self.refresh()
 
-    @staticmethod
-    def forward(layers: list[nn.Linear], x: torch.Tensor) -> torch.Tensor:
-        """Eval-mode Q-values (dropout is the identity)."""
-        h = torch.relu(torch.addmm(layers[0].bias, x, layers[0].weight.t()))
-        h = torch.relu(torch.addmm(layers[1].bias, h, layers[1].weight.t()))
-        return torch.addmm(layers[2].bias, h, layers[2].weight.t())
+    def refresh(self) -> None:
+        """Take fresh views: loading an optimizer state replaces its tensors (parameters are copied in place)."""
+        self.q_layers, self.target_layers = _views(_layers(self.q)), _views(_layers(self.target))
+        state = self.optimizer.state
+        for p in self.params:
+            if not state[p]:  # torch.optim creates it lazily, on the first step
+                state[p]["step"] = torch.tensor(0.0)
+                state[p]["square_avg"] = torch.zeros_like(p, memory_format=torch.preserve_format)
+        self.squares = [state[p]["square_avg"].numpy() for p in self.params]
+        self.steps = [state[p]["step"] for p in self.params]
 
-    @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> int:
+        return int(np.argmax(forward(self.q_layers, obs)))
+
+    def _dropout_mask(self, shape: tuple[int, int]) -> np.ndarray:
+        if self._mask is None or tuple(self._mask.shape) != shape:
+            self._mask = torch.empty(shape)
+        return self._mask.bernoulli_(self.keep).numpy() / np.float32(self.keep)
+
     def __call__(
-        self, obs: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_obs: torch.Tensor, done: torch.Tensor
+        self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
     ) -> float:
         if self.double_dqn:  # the online network picks, the target network values (eval mode)
-            best = self.forward(self.q_layers, next_obs).argmax(dim=1, keepdim=True)
-            next_q = self.forward(self.target_layers, next_obs).gather(1, best).squeeze(1)
+            best = forward(self.q_layers, next_obs).argmax(axis=1)
+            next_q = np.take_along_axis(forward(self.target_layers, next_obs), best[:, None], 1)[:, 0]
         else:
-            next_q = self.forward(self.target_layers, next_obs).max(dim=1).values
-        target = reward + self.gamma * (1.0 - done) * next_q
-        l1, l2, l3 = self.q_layers
-        z1 = torch.addmm(l1.bias, obs, l1.weight.t())
-        h1 = torch.relu(z1)
-        z2 = torch.addmm(l2.bias, h1, l2.weight.t())
-        h2 = torch.relu(z2)
+            next_q = forward(self.target_layers, next_obs).max(axis=1)
+        target = reward + np.float32(self.gamma) * (np.float32(1.0) - done) * next_q
+        (w1, b1), (w2, b2), (w3, b3) = self.q_layers
+        z1 = obs @ w1.T
+        z1 += b1
+        h1 = np.maximum(z1, 0.0)
+        z2 = h1 @ w2.T
+        z2 += b2
+        h2 = np.maximum(z2, 0.0)
         if self.keep < 1.0:
-            mask = torch.empty_like(h2).bernoulli_(self.keep).div_(self.keep)
-            h2 = h2 * mask
-        q = torch.addmm(l3.bias, h2, l3.weight.t())
-        index = action.unsqueeze(1)
-        error = q.gather(1, index).squeeze(1) - target
+            mask = self._dropout_mask(h2.shape)
+            h2 *= mask
+        q = h2 @ w3.T
+        q += b3
+        rows = np.arange(q.shape[0])
+        error = q[rows, action] - target
         n = error.shape[0]
         if self.huber:  # SmoothL1Loss(beta=1), mean
-            absolute = error.abs()
-            loss = torch.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean()
-            g = error.clamp(-1.0, 1.0).div_(n)
+            absolute = np.abs(error)
+            loss = float(np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean())
+            g = np.clip(error, -1.0, 1.0) / np.float32(n)
         else:  # MSELoss, mean
-            loss = error.pow(2).mean()
-            g = error.mul(2.0 / n)
-        dq = torch.zeros_like(q).scatter_(1, index, g.unsqueeze(1))
-        grads = [dq.t().mm(h2), dq.sum(0)]
-        dz2 = dq.mm(l3.weight).mul_(z2 > 0)
+            loss = float(error @ error) / n
+            g = error * np.float32(2.0 / n)
+        dq = np.zeros_like(q)
+        dq[rows, action] = g
+        dz2 = dq @ w3
+        dz2 *= z2 > 0
         if self.keep < 1.0:
-            dz2.mul_(mask)
-        grads[:0] = [dz2.t().mm(h1), dz2.sum(0)]
-        dz1 = dz2.mm(l2.weight).mul_(z1 > 0)
-        grads[:0] = [dz1.t().mm(obs), dz1.sum(0)]
+            dz2 *= mask
+        dz1 = dz2 @ w2
+        dz1 *= z1 > 0
+        grads = [dz1.T @ obs, dz1.sum(0), dz2.T @ h1, dz2.sum(0), dq.T @ h2, dq.sum(0)]
         self._rmsprop(grads)
-        return float(loss)
+        return loss
 
-    def _rmsprop(self, grads: list[torch.Tensor]) -> None:
-        """torch.optim.RMSprop's single-tensor step for alpha, eps, lr of the group, on its own state."""
+    def _rmsprop(self, grads: list[np.ndarray]) -> None:
+        """torch.optim.RMSprop's step for alpha, eps, lr of the group, on its own state."""
         group = self.optimizer.param_groups[0]
-        alpha, eps, lr = group["alpha"], group["eps"], group["lr"]
-        state = self.optimizer.state
-        squares = []
-        for p in self.params:
-            s = state[p]
-            if not s:
-                s["step"] = torch.tensor(0.0)
-                s["square_avg"] = torch.zeros_like(p, memory_format=torch.preserve_format)
-            s["step"] += 1
-            squares.append(s["square_avg"])
-        torch._foreach_mul_(squares, alpha)
-        torch._foreach_addcmul_(squares, grads, grads, value=1.0 - alpha)
-        avg = torch._foreach_sqrt(squares)
-        torch._foreach_add_(avg, eps)
-        torch._foreach_addcdiv_(self.params, grads, avg, value=-lr)
+        alpha, eps, lr = np.float32(group["alpha"]), np.float32(group["eps"]), np.float32(group["lr"])
+        params = [a for layer in self.q_layers for a in layer]
+        for p, square, grad, step in zip(params, self.squares, grads, self.steps, strict=True):
+            square *= alpha
+            square += (np.float32(1.0) - alpha) * grad * grad
+            p -= lr * grad / (np.sqrt(square) + eps)
+            step += 1
