@@ -328,13 +328,18 @@ class Arbiter {
     if (rotate_first && rotate_threshold_ > 0.0) {
       const double error = tb::wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
       if (std::abs(error) > rotate_threshold_) {
-        const geometry_msgs::Twist turn = safeTurn(pose, field, std::copysign(recovery_turn_, error));
+        // Keep the direction once turning: near a wall the short way can be blocked (the off-centre LiDAR swings
+        // toward it), and re-choosing the short way every period would swing back and forth forever.
+        const double sign = rotate_sign_ != 0.0 ? rotate_sign_ : (error > 0.0 ? 1.0 : -1.0);
+        const geometry_msgs::Twist turn = safeTurn(pose, field, sign * recovery_turn_);
         if (turn.angular.z != 0.0) {
+          rotate_sign_ = turn.angular.z > 0.0 ? 1.0 : -1.0;
           *controller = "rotate";
           return turn;
         }
       }
     }
+    rotate_sign_ = 0.0;
     const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
     const tb::DwaResult r = planner_->plan(pose, current, target, field);
     publishCandidates(pose, target, r);
@@ -425,6 +430,7 @@ class Arbiter {
       path_.reset();
       stuck_.reset();
       recovery_until_ = 0.0;
+      rotate_sign_ = 0.0;
     }
     ros::Time last_scan;
     const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
@@ -512,6 +518,7 @@ class Arbiter {
   std::atomic<bool> driving_home_{false};
   uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
   double backup_speed_ = 0.05, backup_check_ = 0.4, rotate_threshold_ = 1.0;
+  double rotate_sign_ = 0.0;  // the direction of the turn in progress (0: none)
   double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
   double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
   bool sync_to_clock_ = true;
