@@ -27,6 +27,7 @@ def main() -> None:
     parser.add_argument("--tour", default="maze_loop", choices=sorted(TOURS))
     parser.add_argument("--particles", type=int, default=30)
     parser.add_argument("--free-margin", type=float, help="override slam free_margin (m)")
+    parser.add_argument("--occ-thresh", type=float, help="override slam occ_thresh")
     args = parser.parse_args()
     world = load_world("maze_physical")
     sim_config = from_dict(SimConfig, yaml.safe_load(NOISE.read_text()), source=str(NOISE))
@@ -38,6 +39,8 @@ def main() -> None:
     config = SlamConfig(particles=args.particles)
     if args.free_margin is not None:
         config = dataclasses.replace(config, free_margin=args.free_margin)
+    if args.occ_thresh is not None:
+        config = dataclasses.replace(config, occ_thresh=args.occ_thresh)
     for seed in range(args.seeds):
         run = run_tour(world, TOURS[args.tour], config, sim_config, seed=seed)
         s = score_map(resample(run.slam.occupancy(), run.slam.spec, spec), truth, (int(j), int(i)), core=core)

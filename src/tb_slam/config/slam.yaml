@@ -25,6 +25,6 @@ ymin: -10.0
 xmax: 10.0
 ymax: 10.0
 delta: 0.05
-occ_thresh: 0.1            # slam_gmapping: 0.25. Grazing beams along a wall face visit its cells without ending there
+occ_thresh: 0.05           # slam_gmapping: 0.25. Grazing beams along a wall face visit its cells without ending there
 free_margin: 0.05          # m, not GMapping: a return does not clear cells within this of its endpoint (range noise
                            # reads a return a little long and would clear the wall face it hit); 0: GMapping

@@ -43,7 +43,7 @@ class SlamConfig:
     xmax: float = 10.0
     ymax: float = 10.0
     delta: float = field(default=0.05, metadata=constraint(positive, "> 0 (m per cell)"))
-    occ_thresh: float = field(default=0.1, metadata=constraint(unit_interval, "in [0, 1]"))  # slam_gmapping: 0.25
+    occ_thresh: float = field(default=0.05, metadata=constraint(unit_interval, "in [0, 1]"))  # slam_gmapping: 0.25
     # Not GMapping: cells this close to a return's endpoint are not cleared by it (0: GMapping's registration)
     free_margin: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (m)"))
     # Localization on a saved map: spread of the initial particle cloud around the initial pose

@@ -42,7 +42,7 @@ def test_the_map_matches_the_worlds_raster(maze, loop_run):
     score = score_map(estimate, truth, (int(j), int(i)), tolerance=1, core=core)
     assert score.f1 >= 0.95
     assert score.coverage > 0.95
-    assert score.false_free < 0.05
+    assert score.false_free <= 0.01  # the target: walls the DWA would drive through
     assert score.wall_gaps < 0.01
 
 
