@@ -256,6 +256,7 @@ class Arbiter {
   // map -> odom dated after the scan would only add latency. odom -> base is waited for a little in wall time
   // (in lockstep sim time stands still, so tf's own timeouts would never expire); the latest one otherwise.
   std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
+    if (!tf_buffer_._frameExists(odom_frame_)) return directPose(why, at);  // no odom frame: map -> base itself
     try {
       for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(odom_frame_, base_frame_, at); ++i) {
         ros::WallDuration(0.005).sleep();
@@ -272,6 +273,24 @@ class Arbiter {
       const double ox = odom.transform.translation.x, oy = odom.transform.translation.y;
       return tb::Pose2D{cx + std::cos(cyaw) * ox - std::sin(cyaw) * oy, cy + std::sin(cyaw) * ox + std::cos(cyaw) * oy,
                         tb::wrapAngle(cyaw + tf2::getYaw(odom.transform.rotation))};
+    } catch (const tf2::TransformException& e) {
+      *why = std::string("tf: ") + e.what();
+      return std::nullopt;
+    }
+  }
+  // map -> base_footprint looked up directly, waiting a little in wall time for the scan's time.
+  std::optional<tb::Pose2D> directPose(std::string* why, ros::Time at) {
+    try {
+      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at); ++i) {
+        ros::WallDuration(0.005).sleep();
+      }
+      if (!at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at)) at = ros::Time(0);
+      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, at);
+      if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
+        *why = "tf " + map_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
+        return std::nullopt;
+      }
+      return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
     } catch (const tf2::TransformException& e) {
       *why = std::string("tf: ") + e.what();
       return std::nullopt;

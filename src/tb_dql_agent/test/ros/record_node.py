@@ -32,7 +32,7 @@ class TestRecord(unittest.TestCase):
         threading.Event().wait(1.0)  # let the recorder write the last metrics message
         lines = [s for s in status if s.startswith(f"episode {EPISODES}:")]
         self.assertTrue(lines, f"expected a status line for episode {EPISODES}, got {status[-3:]}")
-        self.assertRegex(lines[0], r"goals \d+ \(total \d+\) .* eps [\d.]+ .* takeovers 0 steps/s \d+")
+        self.assertRegex(lines[0], r"goals \d+ \(total \d+\) .* eps [\d.]+ .* takeovers 0 \(DWA steps 0\) steps/s \d+")
 
         active = Path(str(bag) + ".active")
         self.assertTrue(active.exists(), "a running recording writes BAG.active")
@@ -57,7 +57,9 @@ class TestRecord(unittest.TestCase):
             rebuilt = (Path(tmp) / "00_run_episodes.csv").read_text()
             self.assertTrue((Path(tmp) / "fig4.png").exists())
             # rviz-free views of the recorded episode: frames and a GIF from the bag alone
-            self.assertEqual(views.main([str(bag), "--episode", "2", "--every", "20", "-o", tmp, "--gif"]), 0)
+            self.assertEqual(
+                views.main([str(bag), "--world", "arena_4x4", "--episode", "2", "--every", "20", "-o", tmp, "--gif"]), 0
+            )
             self.assertGreater(len(list(Path(tmp).glob("frame_*.png"))), 1)
             self.assertTrue((Path(tmp) / "episode.gif").stat().st_size > 0)
         self.assertEqual(rebuilt, csv_path.read_text())
