@@ -57,8 +57,7 @@
     <arg name="init_from" value="$(arg init_from)"/>
     <arg name="reset" value="drive"/>
     <arg name="pose_frame" value="map"/>
-    <arg name="init_from" default="" doc="path of a checkpoint (e.g. from simulation) to train on from"/>
-  <arg name="goal_source" value="$(arg goal_source)"/>
+    <arg name="goal_source" value="$(arg goal_source)"/>
     <arg name="cmd_vel_topic" value="/dql/cmd_vel"/>
     <arg name="required" value="false"/>
     <arg name="overrides" value="$(arg overrides)"/>
