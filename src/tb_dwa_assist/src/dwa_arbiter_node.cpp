@@ -451,6 +451,18 @@ class Arbiter {
       recovery_until_ = 0.0;
       rotate_sign_ = 0.0;
     }
+    {
+      // Decide on a scan taken after the goal arrived: the last one may predate a teleport or the DQN's last step
+      // (the pose at its stamp would say "home" when the robot is elsewhere). In lockstep a stop command is what
+      // makes the simulator publish the next one.
+      std::unique_lock<std::mutex> lock(mutex_);
+      const ros::Time before = scan_ ? scan_->header.stamp : ros::Time();
+      tb_msgs::ArbiterState state;
+      state.controller = "drive_home";
+      state.reason = "waiting for a scan after the goal";
+      publish(geometry_msgs::Twist(), state);
+      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return scan_ && scan_->header.stamp > before; });
+    }
     ros::Time last_scan;
     const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
     const ros::WallTime wall_start = ros::WallTime::now();
