@@ -15,3 +15,5 @@ if grep -q '^export PYTHONPATH=' "$cached" && ! grep -q "^export PYTHONPATH=.*$r
   source tools/env.sh
   catkin_make --force-cmake "${args[@]}"
 fi
+# Compile tb_slam's numba kernels into the cache now, not on a node's first scan.
+python -m tb_slam.warmup
