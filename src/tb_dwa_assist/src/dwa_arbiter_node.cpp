@@ -253,41 +253,34 @@ class Arbiter {
 
   // The robot in the map frame at `at` (the scan's time): odom -> base at that time composed with the latest
   // map -> odom. SLAM's correction only changes at its updates (GMapping holds it between them), so waiting for a
-  // map -> odom dated after the scan would only add latency. odom -> base is waited for a little in wall time
-  // (in lockstep sim time stands still, so tf's own timeouts would never expire); the latest one otherwise.
+  // map -> odom dated after the scan would only add latency. Without an odom frame, map -> base itself.
   std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
-    if (!tf_buffer_._frameExists(odom_frame_)) return directPose(why, at);  // no odom frame: map -> base itself
+    const bool odom = tf_buffer_._frameExists(odom_frame_);
+    const std::optional<tb::Pose2D> base = freshPose(odom ? odom_frame_ : map_frame_, at, why);
+    if (!base || !odom) return base;
     try {
-      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(odom_frame_, base_frame_, at); ++i) {
-        ros::WallDuration(0.005).sleep();
-      }
-      if (!at.isZero() && !tf_buffer_.canTransform(odom_frame_, base_frame_, at)) at = ros::Time(0);
-      const auto odom = tf_buffer_.lookupTransform(odom_frame_, base_frame_, at);
-      if ((ros::Time::now() - odom.header.stamp).toSec() > sensor_timeout_ && !odom.header.stamp.isZero()) {
-        *why = "tf " + odom_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
-        return std::nullopt;
-      }
-      const auto correction = tf_buffer_.lookupTransform(map_frame_, odom_frame_, ros::Time(0));
-      const double cx = correction.transform.translation.x, cy = correction.transform.translation.y;
-      const double cyaw = tf2::getYaw(correction.transform.rotation);
-      const double ox = odom.transform.translation.x, oy = odom.transform.translation.y;
-      return tb::Pose2D{cx + std::cos(cyaw) * ox - std::sin(cyaw) * oy, cy + std::sin(cyaw) * ox + std::cos(cyaw) * oy,
-                        tb::wrapAngle(cyaw + tf2::getYaw(odom.transform.rotation))};
+      const auto c = tf_buffer_.lookupTransform(map_frame_, odom_frame_, ros::Time(0)).transform;
+      const double cyaw = tf2::getYaw(c.rotation);
+      return tb::Pose2D{c.translation.x + std::cos(cyaw) * base->x - std::sin(cyaw) * base->y,
+                        c.translation.y + std::sin(cyaw) * base->x + std::cos(cyaw) * base->y,
+                        tb::wrapAngle(cyaw + base->yaw)};
     } catch (const tf2::TransformException& e) {
       *why = std::string("tf: ") + e.what();
       return std::nullopt;
     }
   }
-  // map -> base_footprint looked up directly, waiting a little in wall time for the scan's time.
-  std::optional<tb::Pose2D> directPose(std::string* why, ros::Time at) {
+
+  // base_frame in `frame` at `at`, waiting a little in wall time for it (in lockstep sim time stands still, so
+  // tf's own timeouts would never expire), else the latest; nothing if that is older than sensor_timeout.
+  std::optional<tb::Pose2D> freshPose(const std::string& frame, ros::Time at, std::string* why) {
     try {
-      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at); ++i) {
+      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(frame, base_frame_, at); ++i) {
         ros::WallDuration(0.005).sleep();
       }
-      if (!at.isZero() && !tf_buffer_.canTransform(map_frame_, base_frame_, at)) at = ros::Time(0);
-      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, at);
+      if (!at.isZero() && !tf_buffer_.canTransform(frame, base_frame_, at)) at = ros::Time(0);
+      const auto t = tf_buffer_.lookupTransform(frame, base_frame_, at);
       if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
-        *why = "tf " + map_frame_ + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
+        *why = "tf " + frame + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
         return std::nullopt;
       }
       return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
