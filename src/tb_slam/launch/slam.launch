@@ -10,7 +10,10 @@
   <arg name="map_frame" default="map"/>
   <arg name="unknown_cells" default="free" doc="free | occupied: unknown cells in map_binary (the DWA's 0/1 grid)"/>
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]" doc="localization: start pose [x, y, yaw] in the map frame"/>
-  <node pkg="tb_slam" type="slam_node" name="slam" output="screen">
+  <arg name="respawn" default="false" doc="restart the node if it dies (localization resumes from its last saved pose)"/>
+  <arg name="launch_prefix" default="" doc="e.g. 'gdb -ex run --args', or a delay as the localization test uses"/>
+  <node pkg="tb_slam" type="slam_node" name="slam" output="screen" respawn="$(arg respawn)" respawn_delay="1"
+        launch-prefix="$(arg launch_prefix)">
     <rosparam command="load" file="$(arg config)" ns="slam"/>
     <rosparam command="load" file="$(find tb_slam)/config/ros.yaml"/>
     <param if="$(eval arg('particles') != '')" name="slam/particles" value="$(arg particles)" type="int"/>

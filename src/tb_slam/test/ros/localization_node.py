@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Localization on a given map keeps tf map -> base_footprint on the ground truth while odometry drifts, and
-publishes no map of its own."""
+"""Localization on a given map keeps tf map -> base_footprint on the ground truth while odometry drifts, also when
+it starts after the robot has moved, and publishes no map of its own."""
 
 import unittest
 
@@ -17,6 +17,7 @@ class TestLocalization(unittest.TestCase):
         self.assertTrue(probe.wait_node_gone("/explorer", 200.0), "the explorer did not finish its tour")
         slam, odom = probe.errors("map")
         self.assertGreater(len(slam), 150)
+        self.assertGreater(len(probe.odom), len(slam) + 20, "SLAM started with the robot: the test needs it late")
         rms = np.sqrt(np.mean(slam[10:] ** 2))
         rospy.loginfo("localization test: rms %.3f m, odometry max drift %.3f m", rms, odom.max())
         self.assertGreater(odom.max(), 0.1)
