@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS roscpp actionlib geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
-  tf2_geometry_msgs tb_msgs)
+  tf2_geometry_msgs tf2_msgs tb_msgs)
 
 catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 

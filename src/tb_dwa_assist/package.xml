@@ -16,6 +16,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_msgs</depend>
   <depend>tb_msgs</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

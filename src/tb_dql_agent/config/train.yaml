@@ -39,3 +39,4 @@ run:
   checkpoint_every: 50
   save_replay: false
   torch_threads: 1
+  max_interruptions: 20   # episodes in a row a restarting node (ROS graph) may interrupt before training stops

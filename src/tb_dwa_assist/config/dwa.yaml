@@ -24,6 +24,8 @@ local_resolution: 0.01     # m
 occupied_threshold: 65     # OccupancyGrid value from which a cell is occupied (map_server's 0.65)
 unknown_cells: free        # free | occupied: GMapping's -1 cells
 sensor_timeout: 0.5        # s (sim time): older scan/odom/tf -> zero velocity
+wall_timeout: 1.0          # s (wall): no scan/odom (robot mode) or no SLAM map -> odom for this long -> zero velocity
+no_sensor_abort: 10.0      # s (wall): drive home gives up (outcome no_sensors) after this long without sensors
 map_frame: map
 odom_frame: odom
 base_frame: base_footprint

@@ -12,6 +12,7 @@
 #include <tb_msgs/DriveHomeAction.h>
 #include <tb_msgs/DwaCandidates.h>
 #include <tf2/utils.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
@@ -44,10 +45,7 @@ bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) &&
 
 class Arbiter {
  public:
-  Arbiter(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-      : tf_listener_(tf_buffer_),
-        action_(
-            nh, "drive_home", [this](const tb_msgs::DriveHomeGoalConstPtr& g) { driveHome(g); }, false) {
+  Arbiter(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), tf_listener_(tf_buffer_) {
     tb::DwaConfig c;
     c.planner = readLimits(pnh, "planner", c.planner);
     c.robot = readLimits(pnh, "robot", c.robot);
@@ -70,6 +68,7 @@ class Arbiter {
     planner_.emplace(c);
     pnh.param("takeover_distance", takeover_, 0.17);
     pnh.param("sensor_timeout", sensor_timeout_, 0.5);
+    pnh.param("wall_timeout", wall_timeout_, 1.0);
     pnh.param("lookahead", lookahead_, 0.4);
     pnh.param("inflation", inflation_, c.footprint.radius + 0.035);
     pnh.param("local_radius", local_radius_, 0.8);
@@ -95,6 +94,7 @@ class Arbiter {
     pnh.param("backup_speed", backup_speed_, 0.05);
     pnh.param("rotate_threshold", rotate_threshold_, 1.0);
     pnh.param("backup_check", backup_check_, 0.4);
+    pnh.param("no_sensor_abort", no_sensor_abort_, 10.0);
     stuck_ = tb::StuckDetector(stuck_time_, 0.05);
 
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
@@ -106,10 +106,13 @@ class Arbiter {
     odom_sub_ = nh.subscribe("odom", 20, &Arbiter::onOdom, this, fast);
     goal_sub_ = nh.subscribe("goal", 5, &Arbiter::onGoal, this);
     dqn_sub_ = nh.subscribe("dql/cmd_vel", 20, &Arbiter::onDqn, this, fast);
-    action_.start();
+    // Only to know when map -> odom last arrived (tf2's buffer keeps stamps, not arrival times).
+    tf_sub_ = nh.subscribe("/tf", 100, &Arbiter::onTf, this);
+    tf_static_sub_ = nh.subscribe("/tf_static", 10, &Arbiter::onTfStatic, this);
+    startActionServer();
   }
 
-  ~Arbiter() { action_.shutdown(); }  // join the drive-home thread before the state it uses goes away
+  ~Arbiter() { action_->shutdown(); }  // join the drive-home thread before the state it uses goes away
 
  private:
   // --- inputs ---------------------------------------------------------------------------------------------------
@@ -140,15 +143,58 @@ class Arbiter {
                         s->ranges.size());
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    scan_ = s;
-    scan_cv_.notify_all();
+    bool jumped = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jumped = scan_ && s->header.stamp < scan_->header.stamp;
+      if (jumped) {
+        // A restarted simulator starts its clock again: what was learnt about the old timeline means nothing now.
+        ROS_WARN("dwa_arbiter: /scan went back in time by %.3f s (simulator restarted?): starting over",
+                 (scan_->header.stamp - s->header.stamp).toSec());
+        used_scan_ = ros::Time();
+        odom_.reset();
+        stuck_.reset();
+        recovery_until_ = 0.0;
+        rotate_sign_ = 0.0;
+        path_.reset();
+        dwa_in_charge_ = false;
+        time_jumped_ = true;
+      }
+      scan_ = s;
+      scan_wall_ = ros::WallTime::now();
+      scan_cv_.notify_all();
+    }
+    if (jumped) {
+      // actionlib drops goals stamped before its current one as already preempted: on the new clock every goal
+      // would be. A fresh server forgets the old timeline (a drive home in progress ends with "time_jump" first).
+      action_->shutdown();
+      startActionServer();
+    }
+  }
+
+  void startActionServer() {
+    action_ = std::make_unique<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>>(
+        nh_, "drive_home", [this](const tb_msgs::DriveHomeGoalConstPtr& g) { driveHome(g); }, false);
+    action_->start();
+  }
+
+  void onTf(const tf2_msgs::TFMessageConstPtr& m) { noteMapToOdom(*m, false); }
+  void onTfStatic(const tf2_msgs::TFMessageConstPtr& m) { noteMapToOdom(*m, true); }
+
+  void noteMapToOdom(const tf2_msgs::TFMessage& m, bool is_static) {
+    for (const auto& t : m.transforms) {
+      if (t.child_frame_id != odom_frame_ || t.header.frame_id != map_frame_) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      map_odom_static_ = map_odom_static_ || is_static;
+      map_odom_wall_ = ros::WallTime::now();
+    }
   }
 
   void onOdom(const nav_msgs::OdometryConstPtr& o) {
     if (!std::isfinite(o->twist.twist.linear.x) || !std::isfinite(o->twist.twist.angular.z)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     odom_ = o;
+    odom_wall_ = ros::WallTime::now();
     scan_cv_.notify_all();
   }
 
@@ -175,11 +221,13 @@ class Arbiter {
 
   void onDqn(const geometry_msgs::Twist& dqn) {
     if (driving_home_) return;  // the DQN is not in charge while driving home
+    bool answered = true;
     if (sync_to_clock_) {
       // Lockstep: each command answers one new scan. Decide on that scan (and the odometry of the same instant),
-      // never on the one the previous decision used: topics arrive on separate connections, in any order.
+      // never on the one the previous decision used: topics arrive on separate connections, in any order. None
+      // within the wait means the simulator is not stepping (its /clock stops with it, so sim-time ages cannot say).
       std::unique_lock<std::mutex> lock(mutex_);
-      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
+      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
         return scan_ && scan_->header.stamp > used_scan_ && odom_ && odom_->header.stamp >= scan_->header.stamp;
       });
     }
@@ -198,10 +246,10 @@ class Arbiter {
       state.controller = "stop";
       state.reason = "non-finite DQN command";
       ROS_WARN_THROTTLE(2.0, "dwa_arbiter: non-finite /dql/cmd_vel refused");
-    } else if (!sensorsFresh(&why) || !pose) {
+    } else if (!answered || !sensorsFresh(&why) || !pose) {
       state.controller = "stop";
-      state.reason = why;
-      ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", why.c_str());
+      state.reason = answered ? why : "no new /scan and /odom within 0.5 s (wall) of the command";
+      ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
     } else if (closest <= takeover_ + 1e-6) {  // the scan is float32: 0.17 must count as 0.17
       if (!dwa_in_charge_) {
         ++takeovers_;
@@ -241,6 +289,19 @@ class Arbiter {
     }
     if (!odom_ || (now - odom_->header.stamp).toSec() > sensor_timeout_) {
       *why = "no /odom younger than " + std::to_string(sensor_timeout_) + " s";
+      return false;
+    }
+    // With a simulator's clock, sim time stops when the simulator dies and every stamp stays "young": ask the wall
+    // clock too. In lockstep nothing arrives between commands; there the wait for the answering scan decides.
+    const ros::WallTime wall = ros::WallTime::now();
+    if (!sync_to_clock_ &&
+        ((wall - scan_wall_).toSec() > wall_timeout_ || (wall - odom_wall_).toSec() > wall_timeout_)) {
+      *why = "no /scan and /odom received for " + std::to_string(wall_timeout_) + " s (wall)";
+      return false;
+    }
+    if (!map_odom_wall_.isZero() && !map_odom_static_ && (wall - map_odom_wall_).toSec() > wall_timeout_) {
+      *why = "no tf " + map_frame_ + " -> " + odom_frame_ + " for " + std::to_string(wall_timeout_) +
+             " s (wall): is SLAM running?";
       return false;
     }
     return true;
@@ -443,7 +504,9 @@ class Arbiter {
       stuck_.reset();
       recovery_until_ = 0.0;
       rotate_sign_ = 0.0;
+      time_jumped_ = false;
     }
+    bool answered = true;  // lockstep: the last command was answered by a scan (the simulator is stepping)
     {
       // Decide on a scan taken after the goal arrived: the last one may predate a teleport or the DQN's last step
       // (the pose at its stamp would say "home" when the robot is elsewhere). In lockstep a stop command is what
@@ -454,11 +517,14 @@ class Arbiter {
       state.controller = "drive_home";
       state.reason = "waiting for a scan after the goal";
       publish(geometry_msgs::Twist(), state);
-      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return scan_ && scan_->header.stamp > before; });
+      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
+        return scan_ && scan_->header.stamp > before;
+      }) || !sync_to_clock_;
     }
     ros::Time last_scan;
     const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
     const ros::WallTime wall_start = ros::WallTime::now();
+    ros::WallTime fresh_at = wall_start;  // when the sensors were last usable
     while (ros::ok()) {
       std::string why;
       const std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
@@ -468,14 +534,20 @@ class Arbiter {
       state.controller = "drive_home";
       state.closest_obstacle = closestObstacle();
       geometry_msgs::Twist out;
-      const bool fresh = sensorsFresh(&why) && pose;
+      if (!answered) why = "no new /scan within 0.5 s (wall) of the last command";
+      const bool fresh = answered && sensorsFresh(&why) && pose;
+      if (fresh) fresh_at = ros::WallTime::now();
       const double remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
       result.distance = remaining;
       std::string outcome;
-      if (action_.isPreemptRequested())
+      if (action_->isPreemptRequested())
         outcome = "preempted";
+      else if (time_jumped_)
+        outcome = "time_jump";  // the simulator restarted: the robot is somewhere else, the caller decides again
       else if (fresh && remaining <= tolerance)
         outcome = "reached";
+      else if ((ros::WallTime::now() - fresh_at).toSec() > no_sensor_abort_)
+        outcome = "no_sensors";
       else if ((ros::Time::now() - start).toSec() > timeout || ros::WallTime::now() - wall_start > wall_limit)
         outcome = fresh ? "timeout" : "no_sensors";
       if (!outcome.empty()) {
@@ -484,11 +556,11 @@ class Arbiter {
         result.success = outcome == "reached";
         result.outcome = outcome;
         if (outcome == "preempted")
-          action_.setPreempted(result);
+          action_->setPreempted(result);
         else if (result.success)
-          action_.setSucceeded(result);
+          action_->setSucceeded(result);
         else
-          action_.setAborted(result, outcome);
+          action_->setAborted(result, outcome);
         return;
       }
       if (fresh && !map_.empty() &&
@@ -498,7 +570,7 @@ class Arbiter {
         ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
         result.success = false;
         result.outcome = "no_path";
-        action_.setAborted(result, "no_path");
+        action_->setAborted(result, "no_path");
         return;
       }
       if (fresh) {
@@ -510,20 +582,30 @@ class Arbiter {
       }
       last_scan = scan_ ? scan_->header.stamp : ros::Time();
       publish(out, state);
+      if (!fresh) {
+        // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
+        // (sim time) in a moment of wall time, before the missing node is back.
+        lock.unlock();
+        ros::WallDuration(0.1).sleep();
+        lock.lock();
+      }
       tb_msgs::DriveHomeFeedback fb;
       fb.distance = remaining;
       fb.controller = state.reason;
-      action_.publishFeedback(fb);
+      action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
-      scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return scan_ && scan_->header.stamp > last_scan; });
+      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
+        return scan_ && scan_->header.stamp > last_scan;
+      }) || !sync_to_clock_;
     }
   }
 
+  ros::NodeHandle nh_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  actionlib::SimpleActionServer<tb_msgs::DriveHomeAction> action_;
+  std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
   ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
-  ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_;
+  ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
   std::optional<tb::DwaPlanner> planner_;
   std::mutex mutex_;
   std::condition_variable scan_cv_;
@@ -533,6 +615,10 @@ class Arbiter {
   sensor_msgs::LaserScanConstPtr scan_;
   ros::Time used_scan_;  // stamp of the scan the last decision was made on
   nav_msgs::OdometryConstPtr odom_;
+  ros::WallTime scan_wall_, odom_wall_, map_odom_wall_;  // when each last arrived
+  bool map_odom_static_ = false;
+  bool time_jumped_ = false;  // a scan went back in time since the drive home started
+  double wall_timeout_ = 1.0, no_sensor_abort_ = 10.0;
   std::optional<tb::Point> goal_;
   std::optional<std::vector<tb::Point>> path_;
   tb::Point path_goal_;

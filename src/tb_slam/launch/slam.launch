@@ -24,6 +24,8 @@
     <param name="map_frame" value="$(arg map_frame)"/>
     <param name="unknown_cells" value="$(arg unknown_cells)"/>
     <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
+    <!-- written by the node every 2 s in localization; a respawn (not a new launch) resumes from it -->
+    <rosparam param="saved_pose">[]</rosparam>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
 </launch>

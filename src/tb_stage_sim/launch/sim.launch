@@ -13,7 +13,9 @@
   <arg name="config" default="$(find tb_stage_sim)/config/sim.yaml" doc="simulator physics and sensor model"/>
 
   <param name="/use_sim_time" value="true"/>
-  <node pkg="tb_stage_sim" type="stage_sim_node" name="stage_sim" output="screen">
+  <arg name="respawn" default="false" doc="restart the simulator if it dies (a fresh world: time and pose start over)"/>
+  <node pkg="tb_stage_sim" type="stage_sim_node" name="stage_sim" output="screen" respawn="$(arg respawn)"
+        respawn_delay="1">
     <rosparam command="load" file="$(arg config)" ns="sim"/>
     <rosparam command="load" file="$(find tb_stage_sim)/config/noise_$(arg noise).yaml" ns="sim"/>
     <param name="sim/control_period" value="$(arg control_period)"/>

@@ -74,6 +74,8 @@ class RunConfig:
     checkpoint_every: int = field(default=50, metadata=constraint(lambda x: x >= 0, ">= 0 (0: only at the end)"))
     save_replay: bool = False
     torch_threads: int = field(default=1, metadata=constraint(positive, "a positive integer"))
+    # episodes in a row the ROS graph may interrupt (a node restarting) before training gives up
+    max_interruptions: int = field(default=20, metadata=constraint(lambda x: x >= 0, ">= 0"))
 
 
 @dataclass(frozen=True)

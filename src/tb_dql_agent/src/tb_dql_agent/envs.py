@@ -33,9 +33,15 @@ class StepResult:
     executed: tuple[float, float] | None = None  # (v, w) actually sent when assisted; None: the robot was stopped
 
 
+class EpisodeInterruptedError(Exception):
+    """The episode cannot go on and cannot be scored: the world changed under it (a simulator restart, time going
+    back) or the robot could not be driven for too long (a node missing). The loop plays the episode again."""
+
+
 class Env(Protocol):
     beam_angles: np.ndarray
 
+    # reset and step may raise EpisodeInterruptedError
     def reset(self) -> tuple[np.ndarray, Pose]: ...
 
     def step(self, action: int) -> StepResult: ...

@@ -19,7 +19,7 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
 from tb_dql_agent.actions import command
-from tb_dql_agent.envs import StepResult
+from tb_dql_agent.envs import EpisodeInterruptedError, StepResult
 from tb_dql_agent.observation import ScanError
 from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
@@ -27,6 +27,7 @@ from tb_stage_sim.kinematics import compose_pose
 from tb_stage_sim.kinematics import yaw_from_quaternion as yaw_of
 
 Pose = tuple[float, float, float]
+FUTURE_TOLERANCE = 10.0  # s: how far a scan may be dated ahead of this node's clock (whose /clock thread may lag)
 
 
 class RosEnv:
@@ -44,8 +45,11 @@ class RosEnv:
         drive_home_action: str = "drive_home",
         home: tuple[float, float] = (0.0, 0.0),
         step_timeout: float = 10.0,
+        stop_timeout: float = 30.0,
     ):
         self.beams, self.step_timeout, self.goal_frame = beams, step_timeout, goal_frame
+        self.stop_timeout = stop_timeout  # wall s the arbiter may hold the robot stopped before the episode is given up
+        self.time_jumped = False
         self.beam_angles = 2.0 * math.pi / beams * np.arange(beams)
         self.cond = threading.Condition()
         self.scan: LaserScan | None = None
@@ -91,7 +95,19 @@ class RosEnv:
         if len(msg.ranges) != self.beams:
             rospy.logerr_throttle(5.0, f"/scan: expected {self.beams} ranges, got {len(msg.ranges)}; message dropped")
             return
+        now = rospy.Time.now()
+        if not now.is_zero() and (msg.header.stamp - now).to_sec() > FUTURE_TOLERANCE:
+            # buffered on the connection of a simulator that died, dated on its clock
+            rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} is ahead of the clock; dropped")
+            return
         with self.cond:
+            if self.scan is not None and msg.header.stamp < self.scan.header.stamp:
+                rospy.logwarn(
+                    f"/scan went back in time by {(self.scan.header.stamp - msg.header.stamp).to_sec():.3f} s "
+                    "(simulator restarted?): the episode is played again"
+                )
+                self.time_jumped = True
+                self.odom, self.contacts, self.arbiter_states = [], {}, {}  # all from the old timeline
             self.scan = msg
             self.cond.notify_all()
 
@@ -139,11 +155,17 @@ class RosEnv:
         """The first scan newer than `stamp`, with the odometry (and, after a step, contact state) of that instant."""
 
         def scan_ready() -> bool:
-            return self.scan is not None and self.scan.header.stamp > stamp
+            return self.time_jumped or (self.scan is not None and self.scan.header.stamp > stamp)
 
         with self.cond:
             if not self.cond.wait_for(scan_ready, self.step_timeout):
-                raise RuntimeError(f"no new /scan within {self.step_timeout} s")
+                raise EpisodeInterruptedError(
+                    f"no new /scan within {self.step_timeout} s (wall): is the simulator (or the arbiter) running?"
+                )
+            if self.time_jumped:
+                self.time_jumped = False
+                self._last_stamp = rospy.Time(0)
+                raise EpisodeInterruptedError("/scan went back in time")
             scan = self.scan
             t = scan.header.stamp
 
@@ -180,7 +202,7 @@ class RosEnv:
         try:
             t = self.tf_buffer.lookup_transform(self.pose_frame, frame, rospy.Time(0)).transform
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
-            raise RuntimeError(f"tf {self.pose_frame} -> {frame} (is SLAM running?): {exc}") from None
+            raise EpisodeInterruptedError(f"tf {self.pose_frame} -> {frame} (is SLAM running?): {exc}") from None
         p = odom.pose.pose
         correction = (t.translation.x, t.translation.y, yaw_of(t.rotation))
         return compose_pose(correction, (p.position.x, p.position.y, yaw_of(p.orientation)))
@@ -208,15 +230,26 @@ class RosEnv:
             if driven or self.reset_proxy is None:
                 self.publish_cmd(0.0, 0.0)  # one still step: the observation the next episode starts from
             else:
-                self.reset_proxy()
+                self._call_reset()
         elif self.reset_proxy is not None:
             stamp = self._latest_stamp()
-            self.reset_proxy()
+            self._call_reset()
         else:
             stamp = self._latest_stamp()
             self.publish_cmd(0.0, 0.0)
         ranges, pose, _ = self._observation_after(stamp, after_step=False)
         return ranges, pose
+
+    def _call_reset(self) -> None:
+        try:
+            self.reset_proxy()
+        except (rospy.ServiceException, rospy.ROSException) as exc:  # the simulator restarting
+            raise EpisodeInterruptedError(f"{self.reset_service}: {exc}") from None
+
+    def _drive_server_up(self) -> bool:
+        """actionlib's wait_for_server counts in ROS time, which stands still in lockstep while nothing steps."""
+        client = self.drive_client.action_client
+        return client.pub_goal.get_num_connections() > 0 and client.result_sub.get_num_connections() > 0
 
     def _drive_home(self) -> bool:
         import actionlib
@@ -224,6 +257,14 @@ class RosEnv:
 
         from tb_msgs.msg import DriveHomeGoal
 
+        up_by = time.monotonic() + 5.0
+        while not self._drive_server_up() and time.monotonic() < up_by and not rospy.is_shutdown():
+            threading.Event().wait(0.05)
+        if not self._drive_server_up():
+            self.drive_resets += 1
+            self.drive_failures += 1
+            rospy.logwarn("drive home: no drive_home action server (is dwa_arbiter running?)")
+            return False
         self.drive_client.send_goal(DriveHomeGoal(target=Pose2D(self.home[0], self.home[1], 0.0)))
         deadline = time.monotonic() + 600.0  # wall time: the action bounds itself in sim time
         done = (
@@ -234,6 +275,8 @@ class RosEnv:
             actionlib.GoalStatus.RECALLED,
         )
         while self.drive_client.get_state() not in done and time.monotonic() < deadline and not rospy.is_shutdown():
+            if not self._drive_server_up():  # the arbiter died with the goal: no result will come
+                break
             threading.Event().wait(0.01)
         if self.drive_client.get_state() not in done:
             self.drive_client.cancel_goal()  # or the arbiter keeps ignoring the DQN
@@ -263,10 +306,19 @@ class RosEnv:
         ranges, pose, collided = self._observation_after(stamp)
         if not self.use_arbiter:
             return StepResult(ranges, pose, collided)
-        with self.cond:  # the arbiter stamps its decision with the time of the scan the command answered
-            key = stamp.to_nsec()
-            self.cond.wait_for(lambda: key in self.arbiter_states, 1.0)
-            state = self.arbiter_states.get(key)
+        state = self._decision(stamp)
+        # The arbiter holds the robot while a sensor or SLAM is missing: wait (asking again, which in lockstep is
+        # what steps the simulator) instead of playing the episode on with a robot that does not move.
+        give_up = time.monotonic() + self.stop_timeout
+        while state is not None and state.controller == "stop" and not collided:
+            rospy.logwarn_throttle(5.0, f"the arbiter holds the robot ({state.reason}); waiting")
+            if time.monotonic() > give_up:
+                raise EpisodeInterruptedError(f"the arbiter held the robot for {self.stop_timeout} s: {state.reason}")
+            threading.Event().wait(0.1)
+            stamp = self._last_stamp
+            self.publish_cmd(*command(action))
+            ranges, pose, collided = self._observation_after(stamp)
+            state = self._decision(stamp)
         if state is None:
             rospy.logwarn_throttle(10.0, f"no arbiter decision stamped {stamp.to_sec():.2f}; counting a DQN step")
             return StepResult(ranges, pose, collided)
@@ -275,6 +327,12 @@ class RosEnv:
         if state.controller == "stop":  # nothing was driven: nothing to learn as an action
             return StepResult(ranges, pose, collided, True, None)
         return StepResult(ranges, pose, collided, True, (state.cmd.linear.x, state.cmd.angular.z))
+
+    def _decision(self, stamp: rospy.Time) -> ArbiterState | None:
+        with self.cond:  # the arbiter stamps its decision with the time of the scan the command answered
+            key = stamp.to_nsec()
+            self.cond.wait_for(lambda: key in self.arbiter_states, 1.0)
+            return self.arbiter_states.get(key)
 
     def set_goal(self, goal: tuple[float, float]) -> None:
         msg = PoseStamped()

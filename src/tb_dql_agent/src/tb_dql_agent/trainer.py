@@ -17,7 +17,7 @@ from tb_dql_agent.actions import ANGULAR, N_ACTIONS
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
-from tb_dql_agent.envs import Env
+from tb_dql_agent.envs import Env, EpisodeInterruptedError
 from tb_dql_agent.exploration import (
     DynamicEpsilon,
     EpisodeSummary,
@@ -87,6 +87,8 @@ class Trainer:
         self.goals_assigned = 0
         self.env_steps = 0
         self.stop_requested = False
+        self.interrupted_episodes = 0  # played again after EpisodeInterruptedError (not in metrics)
+        self.on_interrupt: Callable[[str], None] | None = None
         self.wall_time = 0.0  # seconds spent in train()
 
     @property
@@ -94,7 +96,25 @@ class Trainer:
         return len(self.metrics)
 
     def run_episode(self, epsilon: float | None = None) -> EpisodeMetrics | None:
-        """Play one episode (learning after every step); None if a stop was requested mid-episode."""
+        """Play one episode (learning after every step); None if a stop was requested mid-episode. An episode the
+        robot's side interrupts is played again under the same number; the transitions it stored were real."""
+        interrupted = 0
+        while True:
+            try:
+                return self._play_episode(epsilon)
+            except EpisodeInterruptedError as exc:
+                interrupted += 1
+                self.interrupted_episodes += 1
+                if self.on_interrupt:
+                    self.on_interrupt(f"episode {self.episode + 1} interrupted ({exc}); playing it again")
+                if interrupted > self.config.run.max_interruptions:
+                    raise RuntimeError(
+                        f"{interrupted} attempts at episode {self.episode + 1} interrupted, the last: {exc}"
+                    ) from None
+                if self.stop_requested:
+                    return None
+
+    def _play_episode(self, epsilon: float | None) -> EpisodeMetrics | None:
         cfg = self.config
         eps = self.exploration.epsilon if epsilon is None else epsilon
         ranges, pose = self.env.reset()

@@ -8,6 +8,7 @@ from agent_helpers import small_config
 from tb_dql_agent import checkpoint as ckpt_module
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import load_config
+from tb_dql_agent.envs import EpisodeInterruptedError
 from tb_dql_agent.train import DEFAULT_CONFIG
 from tb_dql_agent.train import main as train_main
 from tb_dql_agent.trainer import train
@@ -228,3 +229,51 @@ def test_a_refused_checkpoint_write_is_one_error_and_keeps_the_previous_one(tmp_
     assert "File too large" in err[0]  # the system's reason, not the serializer's
     assert len(load_checkpoint(out / "checkpoint.pt")["metrics"]) == 1
     assert not list(out.glob(".checkpoint.pt.*.tmp")), "a partial temporary file was left behind"
+
+
+class FlakyEnv:
+    """The in-process robot with its world restarting under chosen steps (as a simulator respawn does)."""
+
+    def __init__(self, env, interrupt_at_steps):
+        self.env, self.beam_angles = env, env.beam_angles
+        self.interrupt_at, self.steps = set(interrupt_at_steps), 0
+
+    def reset(self):
+        return self.env.reset()
+
+    def step(self, action):
+        self.steps += 1
+        if self.steps in self.interrupt_at:
+            raise EpisodeInterruptedError("/scan went back in time")
+        return self.env.step(action)
+
+    def set_goal(self, goal):
+        self.env.set_goal(goal)
+
+    def state_dict(self):
+        return self.env.state_dict()
+
+    def load_state_dict(self, state):
+        self.env.load_state_dict(state)
+
+
+def test_an_interrupted_episode_is_played_again_under_its_number(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 4})
+    trainer.env = FlakyEnv(trainer.env, {70, 75})  # twice inside episode 2
+    notes = []
+    trainer.on_interrupt = notes.append
+    metrics = train(trainer, tmp_path)
+    assert [m.episode for m in metrics] == [1, 2, 3, 4]
+    assert [int(r["episode"]) for r in rows(tmp_path / "metrics.csv")] == [1, 2, 3, 4]
+    assert trainer.interrupted_episodes == 2
+    assert len(notes) == 2 and all("episode 2 interrupted" in n for n in notes)
+    # the played steps of the interrupted attempts are not counted in any episode
+    assert metrics[-1].env_steps == sum(m.steps for m in metrics)
+
+
+def test_training_gives_up_after_max_interruptions_in_a_row(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 2, "max_interruptions": 3})
+    trainer.env = FlakyEnv(trainer.env, range(1, 10_000))
+    with pytest.raises(RuntimeError, match="4 attempts at episode 1 interrupted"):
+        train(trainer, tmp_path)
+    assert rows(tmp_path / "metrics.csv") == []
