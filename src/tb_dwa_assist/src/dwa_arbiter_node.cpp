@@ -146,13 +146,19 @@ class Arbiter {
     bool jumped = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (scan_ && s->header.stamp < scan_->header.stamp &&
+          (scan_->header.stamp - ros::Time::now()).toSec() <= 1.0) {  // the clock did not go back: a late message
+        ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /scan at %.3f is older than the last one (%.3f): out of order, dropped",
+                          s->header.stamp.toSec(), scan_->header.stamp.toSec());
+        return;
+      }
       jumped = scan_ && s->header.stamp < scan_->header.stamp;
       if (jumped) {
         // A restarted simulator starts its clock again: what was learnt about the old timeline means nothing now.
         ROS_WARN("dwa_arbiter: /scan went back in time by %.3f s (simulator restarted?): starting over",
                  (scan_->header.stamp - s->header.stamp).toSec());
         used_scan_ = ros::Time();
-        odom_.reset();
+        if (odom_ && odom_->header.stamp > s->header.stamp) odom_.reset();  // from the old clock
         stuck_.reset();
         recovery_until_ = 0.0;
         rotate_sign_ = 0.0;

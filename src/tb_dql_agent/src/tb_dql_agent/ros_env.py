@@ -102,12 +102,19 @@ class RosEnv:
             return
         with self.cond:
             if self.scan is not None and msg.header.stamp < self.scan.header.stamp:
+                if (self.scan.header.stamp - now).to_sec() <= 1.0:  # the clock did not go back: a late message
+                    rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} out of order; dropped")
+                    return
                 rospy.logwarn(
                     f"/scan went back in time by {(self.scan.header.stamp - msg.header.stamp).to_sec():.3f} s "
                     "(simulator restarted?): the episode is played again"
                 )
                 self.time_jumped = True
-                self.odom, self.contacts, self.arbiter_states = [], {}, {}  # all from the old timeline
+                # what is dated after this scan came from the old clock
+                t = msg.header.stamp
+                self.odom = [o for o in self.odom if o.header.stamp <= t]
+                self.contacts = {k: v for k, v in self.contacts.items() if k <= t.to_nsec()}
+                self.arbiter_states = {k: v for k, v in self.arbiter_states.items() if k <= t.to_nsec()}
             self.scan = msg
             self.cond.notify_all()
 
@@ -178,6 +185,8 @@ class RosEnv:
                 rospy.logwarn_throttle(
                     10.0, f"scan at {t.to_sec():.2f}: no odometry/contact of that time within 1 s; using the latest"
                 )
+            if not self.odom:
+                raise EpisodeInterruptedError(f"no /odom for the scan at {t.to_sec():.2f}")
             odom = next((o for o in self.odom if o.header.stamp >= t), self.odom[-1])
             collided = self.contacts.get(t.to_nsec(), False)
         self._last_stamp = t

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Without a map the DWA plans on the scan alone; a scan or odometry older than 0.5 s (sim time) stops the robot."""
+"""Without a map the DWA plans on the scan alone; a scan or odometry older than 0.5 s (sim time) stops the robot; a
+late scan is dropped; after the clock goes back (a restarted simulator) the arbiter starts over on the new time."""
 
 import math
 import threading
@@ -9,7 +10,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import Odometry
-from rosgraph_msgs.msg import Clock
+from rosgraph_msgs.msg import Clock, Log
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
@@ -33,6 +34,21 @@ class TestArbiterSensors(unittest.TestCase):
                 cond.notify_all()
 
         rospy.Subscriber("/dwa/state", ArbiterState, on_state)
+        logs: list[str] = []
+
+        def on_log(m: Log) -> None:
+            if m.name == "/dwa_arbiter":
+                with cond:
+                    logs.append(m.msg)
+                    cond.notify_all()
+
+        rospy.Subscriber("/rosout", Log, on_log, queue_size=100)
+
+        def expect_log(text: str) -> None:
+            with cond:
+                ok = cond.wait_for(lambda: any(text in m for m in logs), 10.0)
+            self.assertTrue(ok, f"expected a log containing {text!r}, got {logs[-5:]}")
+
         for pub in (scan_pub, odom_pub, cmd_pub):
             while pub.get_num_connections() == 0:
                 threading.Event().wait(0.05)
@@ -76,6 +92,21 @@ class TestArbiterSensors(unittest.TestCase):
         self.assertEqual(s.controller, "stop")
         self.assertIn("/scan", s.reason)
         self.assertEqual((s.cmd.linear.x, s.cmd.angular.z), (0.0, 0.0))
+
+        scan.header.stamp = odom.header.stamp = rospy.Time.from_sec(9.5)  # late: older than the last scan
+        scan_pub.publish(scan)
+        expect_log("out of order, dropped")
+
+        stamp = at(2.0)  # the clock goes back: a restarted simulator
+        scan.header.stamp = odom.header.stamp = stamp
+        odom_pub.publish(odom)
+        scan_pub.publish(scan)
+        expect_log("went back in time")
+        tf_pub.publish(TFMessage([tf]))
+        threading.Event().wait(0.5)
+        s = send()
+        self.assertIn(s.controller, ("dwa", "recovery"), s.reason)
+        self.assertEqual(s.header.stamp, stamp)
 
 
 if __name__ == "__main__":

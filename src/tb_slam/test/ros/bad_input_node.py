@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""slam_node logs bad scans (no tf for their frame, changed beam count, unusable fields, NaN ranges) and keeps
-mapping on the next good one."""
+"""slam_node logs bad scans (no tf for their frame, changed beam count, unusable fields, NaN ranges, out of order)
+and keeps mapping on the next good one."""
 
 import math
 import threading
@@ -57,8 +57,8 @@ class TestBadInput(unittest.TestCase):
             cls.updates += 1
             cls.cond.notify_all()
 
-    def send(self, ranges=None, frame="base_scan", increment=2 * math.pi / 360, tf=True) -> None:
-        stamp = rospy.Time.now()
+    def send(self, ranges=None, frame="base_scan", increment=2 * math.pi / 360, tf=True, late=0.0) -> None:
+        stamp = rospy.Time.now() - rospy.Duration(late)
         if tf:
             odom = TransformStamped()
             odom.header.stamp = stamp
@@ -100,6 +100,9 @@ class TestBadInput(unittest.TestCase):
         self.send(increment=0.0)
         self.expect_log("angle_increment")
         self.send(ranges=[math.nan] * 100 + [math.inf] * 100 + [-1.0] * 100 + [0.0] * 60)
+        self.assertTrue(self.good_scan_updates())
+        self.send(tf=False, late=0.5)  # older than the last one, the clock going on: a late message
+        self.expect_log("out of order, dropped")
         self.assertTrue(self.good_scan_updates(), "the node must keep mapping after bad scans")
         self.assertTrue(self.maps, "a map should have been published")
         self.assertNotIn("Traceback", "\n".join(self.logs))
