@@ -44,7 +44,7 @@ def read_topic(path: str | Path, topic: str, report: BagReport | None = None) ->
     try:
         reader = Reader(path)
         reader.open()
-    except ReaderError as exc:
+    except (ReaderError, UnicodeDecodeError, ValueError, struct.error) as exc:  # rosbags on cut or foreign files
         report.warnings.append(f"{path}: not a complete bag ({exc}); reading the records that are there")
         yield from _scan(path, topic, typestore, report)
         return
@@ -110,19 +110,25 @@ def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tupl
                 yield sec * 10**9 + nsec, msgtype, typestore.deserialize_ros1(payload, msgtype)
 
     offset = len(b"#ROSBAG V2.0\n")
-    for header, payload, complete in records(data, offset):
-        if header.get("op", b"\x00")[0] == 0x05:  # chunk
-            compression = header.get("compression", b"none").decode()
-            if compression == "bz2" and complete:
-                payload = bz2.decompress(payload)
-            elif compression != "none":
-                report.warnings.append(f"{path}: a {compression} chunk cannot be read without the index; skipped")
-                continue
-            for inner_header, inner_payload, inner_complete in records(payload, 0):
-                if inner_complete:
-                    yield from handle(inner_header, inner_payload)
-        elif complete:
-            yield from handle(header, payload)
+    try:
+        for header, payload, complete in records(data, offset):
+            if header.get("op", b"\x00")[0] == 0x05:  # chunk
+                compression = header.get("compression", b"none").decode()
+                if compression == "bz2" and complete:
+                    payload = bz2.decompress(payload)
+                elif compression != "none":
+                    report.warnings.append(f"{path}: a {compression} chunk cannot be read without the index; skipped")
+                    continue
+                for inner_header, inner_payload, inner_complete in records(payload, 0):
+                    if inner_complete:
+                        yield from handle(inner_header, inner_payload)
+            elif complete:
+                yield from handle(header, payload)
+    except BagError:
+        raise
+    except (KeyError, IndexError, ValueError, UnicodeDecodeError, struct.error, OSError) as exc:
+        # a damaged record: what came before it stands, nothing after it can be trusted
+        report.warnings.append(f"{path}: a damaged record ({type(exc).__name__}: {exc}); stopped reading there")
     if not wanted:
         raise BagError(f"{path}: no topic {topic} in the records that are there")
 

@@ -113,6 +113,8 @@ def load_config(path: str | Path | None = None, overrides: dict | None = None) -
             data = yaml.safe_load(Path(path).read_text()) or {}
         except OSError as exc:
             raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
         except yaml.YAMLError as exc:
             raise ConfigError(f"{path}: not valid YAML: {exc}") from None
     for key, value in (overrides or {}).items():
@@ -120,4 +122,9 @@ def load_config(path: str | Path | None = None, overrides: dict | None = None) -
             data[key] = {**data[key], **value}
         else:
             data[key] = value
-    return from_dict(TrainConfig, data, source=source)
+    try:
+        return from_dict(TrainConfig, data, source=source)
+    except ConfigError as exc:
+        if source in str(exc):
+            raise
+        raise ConfigError(f"{source}: {exc}") from None  # a check across fields: still name the file

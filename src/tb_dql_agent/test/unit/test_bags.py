@@ -2,38 +2,13 @@ import shutil
 import subprocess
 
 import pytest
+from agent_helpers import episode_rows as _rows
 from rosbags.rosbag1 import Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from tb_dql_agent import analyze
 from tb_dql_agent.bags import BagError, read_episodes, write_episodes
 from tb_dql_agent.trainer import FIELDS
-
-
-def _rows(n=6, method="dynamic", assisted=0):
-    return [
-        {
-            "episode": i,
-            "steps": 100 + i,
-            "goals": i % 3,
-            "collision": i % 2 == 0,
-            "timeout": False,
-            "violations": 2 * i,
-            "epsilon": 1.0 - 0.01 * i,
-            "goal_rate": 0.1 * (i % 5),
-            "goal_rate_trend": 0.01,
-            "decision": "decay",
-            "episode_return": -3.5 + i,
-            "loss": 0.25,
-            "total_goals": i,
-            "env_steps": 100 * i,
-            "method": method,
-            "seed": 4,
-            "assisted_steps": assisted,
-            "takeovers": 1 if assisted else 0,
-        }
-        for i in range(1, n + 1)
-    ]
 
 
 def test_episodes_round_trip_through_a_bag(tmp_path):

@@ -35,6 +35,8 @@ def read_carmen(path: str | Path, fov: float = math.pi) -> CarmenLog:
         text = path.read_text()
     except OSError as exc:
         raise CarmenError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise CarmenError(f"{path}: not a text log (byte {exc.start} is not UTF-8)") from None
     for n, line in enumerate(text.splitlines(), 1):
         parts = line.split()
         if not parts or parts[0] != "FLASER":

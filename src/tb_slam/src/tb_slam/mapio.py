@@ -86,6 +86,8 @@ def load_map(yaml_path: str | os.PathLike) -> SavedMap:
         meta = yaml.safe_load(yaml_path.read_text())
     except OSError as exc:
         raise MapFileError(f"{yaml_path}: cannot read the map YAML: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise MapFileError(f"{yaml_path}: not a text file (byte {exc.start} is not UTF-8)") from None
     except yaml.YAMLError as exc:
         raise MapFileError(f"{yaml_path}: not valid YAML: {str(exc).splitlines()[0]}") from None
     if not isinstance(meta, dict):

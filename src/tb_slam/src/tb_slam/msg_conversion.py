@@ -24,8 +24,14 @@ def to_occupancy_grid(grid: np.ndarray, spec: GridSpec, frame_id: str, stamp, lo
 def from_occupancy_grid(msg: OccupancyGrid, where: str = "map") -> tuple[np.ndarray, GridSpec]:
     """(grid [row = y, column = x], spec); an inconsistent or rotated grid is a ValueError naming the field."""
     info = msg.info
-    if not (info.resolution > 0 and np.isfinite(info.resolution)):
-        raise ValueError(f"{where}: info.resolution: expected > 0, got {info.resolution}")
+    with np.errstate(over="ignore", under="ignore"):
+        resolution32 = np.float32(info.resolution)  # what the message carries
+    if not (resolution32 > 0 and np.isfinite(resolution32)):
+        raise ValueError(f"{where}: info.resolution: expected a float32 > 0, got {info.resolution}")
+    if info.width == 0 or info.height == 0:
+        raise ValueError(
+            f"{where}: info.width, info.height: expected a non-empty map, got {info.width} x {info.height}"
+        )
     if len(msg.data) != info.width * info.height:
         raise ValueError(
             f"{where}: data: expected width x height = {info.width} x {info.height} = {info.width * info.height} "
@@ -39,5 +45,5 @@ def from_occupancy_grid(msg: OccupancyGrid, where: str = "map") -> tuple[np.ndar
         raise ValueError(f"{where}: info.origin.position: expected finite, got ({o.x}, {o.y})")
     grid = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
     # The message carries float32: 0.05 arrives as 0.0500000007; take the shortest decimal that is that float32.
-    resolution = float(str(np.float32(info.resolution)))
+    resolution = float(str(resolution32))
     return grid, GridSpec(o.x, o.y, resolution, info.width, info.height)

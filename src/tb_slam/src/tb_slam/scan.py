@@ -56,5 +56,8 @@ def prepare(
         raise ScanError(f"{where}: range_max: expected > 0, got {max_range}")
     with np.errstate(invalid="ignore"):
         usable = np.isfinite(r) & (r >= max(range_min, 1e-9)) & (r <= max_range)
-    angles = beam_angles(r.size, angle_min, angle_increment)
+    with np.errstate(over="ignore", invalid="ignore"):
+        angles = beam_angles(r.size, angle_min, angle_increment)
+    if not np.all(np.isfinite(angles)):
+        raise ScanError(f"{where}: angle_min + i * angle_increment: not finite for {r.size} beams ({angle_increment})")
     return Beams(np.where(usable, r, 0.0), np.cos(angles), np.sin(angles))

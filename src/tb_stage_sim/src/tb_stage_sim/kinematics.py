@@ -56,8 +56,10 @@ def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
 
 
 def yaw_from_quaternion(q) -> float:
-    """Yaw of anything with x, y, z, w attributes (geometry_msgs/Quaternion, or the tuple's names)."""
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    """Yaw of anything with x, y, z, w attributes (geometry_msgs/Quaternion, or the tuple's names). The form that
+    does not assume |q| = 1: a message's quaternion is often a little off unit length (float32 round trips,
+    hand-written poses), and 1 - 2(y² + z²) would then turn it into a different yaw."""
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
 
 
 def compose_pose(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple[float, float, float]:

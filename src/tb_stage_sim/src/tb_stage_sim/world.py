@@ -122,6 +122,10 @@ def load_world(name_or_path: str, robot_radius: float = 0.105) -> World:
     path = resolve_world(name_or_path)
     try:
         data = yaml.safe_load(path.read_text())
+    except UnicodeDecodeError as exc:
+        raise WorldError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
+    except OSError as exc:
+        raise WorldError(f"{path}: cannot be read: {exc.strerror}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark else ""
