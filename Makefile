@@ -36,7 +36,7 @@ demo: build
 test: build lint test-ros test-core
 
 lint:
-	@$(ENV) && ruff check src tests && ruff format --check src tests
+	@$(ENV) && ruff check src tests conftest.py && ruff format --check src tests conftest.py
 	@find src -name '*.cpp' -o -name '*.hpp' | xargs clang-format --dry-run -Werror
 
 test-ros:

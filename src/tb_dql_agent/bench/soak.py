@@ -45,7 +45,7 @@ class Watch:
 
     def __init__(self) -> None:
         import rospy
-        from nav_msgs.msg import OccupancyGrid
+        from nav_msgs.msg import MapMetaData
         from rosgraph_msgs.msg import Clock
 
         from tb_msgs.msg import ArbiterState, EpisodeMetrics
@@ -56,7 +56,8 @@ class Watch:
         self.state_lag_max = 0.0  # sim s between the clock and the scan an arbiter decision answers, max per sample
         self.episode, self.env_steps = 0, 0
         rospy.Subscriber("/clock", Clock, self.on_clock, queue_size=1)
-        rospy.Subscriber("/map", OccupancyGrid, self.on_map, queue_size=1)
+        # the metadata, not the grid: the soak must not fall behind on 160 kB maps and then measure its own lag
+        rospy.Subscriber("/map_metadata", MapMetaData, self.on_map, queue_size=1)
         rospy.Subscriber("/dwa/state", ArbiterState, self.on_state, queue_size=50)
         rospy.Subscriber("/dql/episode_metrics", EpisodeMetrics, self.on_metrics, queue_size=50)
 
@@ -66,7 +67,7 @@ class Watch:
 
     def on_map(self, m) -> None:
         with self.lock:
-            self.map_stamp = m.header.stamp.to_sec()
+            self.map_stamp = m.map_load_time.to_sec()  # slam_node dates a map by the scan it was updated with
 
     def on_state(self, m) -> None:
         with self.lock:
@@ -209,7 +210,8 @@ def main() -> int:
         return 1
     plot(rows, args.out / "soak.png")
     warm = rows[max(1, len(rows) // 10)]
-    last = rows[-1]
+    # the last sample with every node up (the agent exits once its episodes are done)
+    last = next(r for r in reversed(rows) if all(r[key(n)] == r[key(n)] for n in NODES))
     growth = {n: (last[key(n)] - warm[key(n)]) / warm[key(n)] for n in NODES}
     agent_key = key("/dql_agent")
     agent_net = (last[agent_key] - (last["replay_mb"] - warm["replay_mb"]) - warm[agent_key]) / warm[agent_key]

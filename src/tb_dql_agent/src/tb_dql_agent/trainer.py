@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import math
+import os
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -253,11 +255,36 @@ class Trainer:
 
 def write_metrics_csv(metrics: list[EpisodeMetrics], path: Path) -> None:
     tmp = path.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=FIELDS)
-        writer.writeheader()
-        writer.writerows(asdict(m) for m in metrics)
-    tmp.replace(path)
+    try:
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=FIELDS)
+            writer.writeheader()
+            writer.writerows(asdict(m) for m in metrics)
+        tmp.replace(path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OSError(f"{path}: could not write the metrics: {exc.strerror or exc}") from None
+
+
+def append_metrics_row(m: EpisodeMetrics, path: Path) -> None:
+    """One episode's row, whole or not at all: a refused write (full disk) is cut back, so the file never ends in
+    half a row; the checkpoint still holds every episode and a resume rewrites the file from it."""
+    line = io.StringIO(newline="")
+    csv.DictWriter(line, fieldnames=FIELDS).writerow(asdict(m))
+    data = memoryview(line.getvalue().encode())
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)  # unbuffered: nothing left to flush at close
+    size = os.fstat(fd).st_size
+    try:
+        while data:
+            data = data[os.write(fd, data) :]
+    except OSError as exc:
+        os.ftruncate(fd, size)
+        raise OSError(
+            f"{path}: could not append episode {m.episode}: {exc.strerror or exc}; "
+            "the run stops, resume continues from the last checkpoint"
+        ) from None
+    finally:
+        os.close(fd)
 
 
 def train(
@@ -288,8 +315,7 @@ def train(
         m = trainer.run_episode()
         if m is None:  # stop requested: the unfinished episode is dropped, what it learned is kept
             break
-        with open(csv_path, "a", newline="") as f:
-            csv.DictWriter(f, fieldnames=FIELDS).writerow(asdict(m))
+        append_metrics_row(m, csv_path)
         if on_episode:
             on_episode(m)
         if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:

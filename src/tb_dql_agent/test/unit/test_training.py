@@ -231,6 +231,30 @@ def test_a_refused_checkpoint_write_is_one_error_and_keeps_the_previous_one(tmp_
     assert not list(out.glob(".checkpoint.pt.*.tmp")), "a partial temporary file was left behind"
 
 
+def test_a_refused_metrics_write_is_one_error_and_leaves_no_half_row(tmp_path):
+    import subprocess
+    import sys
+
+    import yaml
+
+    config = tmp_path / "small.yaml"
+    config.write_text(yaml.safe_dump({"learner": {"replay_capacity": 5000}, "task": {"max_steps": 20}}))
+    out = tmp_path / "run"
+    args = [sys.executable, "-m", "tb_dql_agent.train", "--config", str(config), "--out", str(out), "--quiet"]
+    assert subprocess.run([*args, "--episodes", "1"], capture_output=True).returncode == 0
+    csv_before, ckpt_before = (out / "metrics.csv").read_bytes(), (out / "checkpoint.pt").read_bytes()
+    # room for the rewrite of the CSV at resume, not for the next episode's row (a full disk, as EFBIG)
+    limited = _limit_file_size(len(csv_before) + 40)
+    run = subprocess.run([*args, "--episodes", "3", "--resume"], capture_output=True, text=True, preexec_fn=limited)
+    assert run.returncode == 2
+    err = run.stderr.strip().splitlines()
+    assert len(err) == 1 and "metrics.csv: could not append episode 2: File too large" in err[0], run.stderr
+    assert (out / "metrics.csv").read_bytes() == csv_before, "half a row left in the metrics"
+    assert (out / "checkpoint.pt").read_bytes() == ckpt_before
+    assert subprocess.run([*args, "--episodes", "3", "--resume"], capture_output=True).returncode == 0
+    assert [int(r["episode"]) for r in rows(out / "metrics.csv")] == [1, 2, 3]
+
+
 class FlakyEnv:
     """The in-process robot with its world restarting under chosen steps (as a simulator respawn does)."""
 
