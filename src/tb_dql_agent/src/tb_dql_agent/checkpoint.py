@@ -1,7 +1,9 @@
-"""Atomic checkpoints loaded with torch.load(weights_only=True): a crash mid-write leaves the previous one intact."""
+"""Atomic checkpoints loaded with torch.load(weights_only=True): a crash mid-write leaves the previous one intact,
+and a checksum over the contents catches a damaged file that torch would load (its zip reader checks no CRCs)."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from pathlib import Path
@@ -16,6 +18,32 @@ class CheckpointError(RuntimeError):
 FORMAT = "tb_dql_agent/1"
 
 
+def _feed(h, obj) -> None:
+    if isinstance(obj, torch.Tensor):
+        t = obj.detach().cpu().contiguous()
+        h.update(f"T{t.dtype}{tuple(t.shape)}".encode())
+        h.update(t.reshape(-1).view(torch.uint8).numpy())
+    elif isinstance(obj, dict):
+        h.update(f"D{len(obj)}".encode())
+        for k in sorted(obj, key=repr):
+            h.update(repr(k).encode())
+            _feed(h, obj[k])
+    elif isinstance(obj, list | tuple):
+        h.update(f"L{len(obj)}".encode())
+        for v in obj:
+            _feed(h, v)
+    else:
+        h.update(repr(obj).encode())
+
+
+def digest(state: dict) -> str:
+    """SHA-256 (hardware-accelerated here, faster than blake2b) over every tensor's bytes and every other value, in
+    a fixed order."""
+    h = hashlib.sha256()
+    _feed(h, {k: v for k, v in state.items() if k != "digest"})
+    return h.hexdigest()
+
+
 def save_checkpoint(state: dict, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -23,7 +51,8 @@ def save_checkpoint(state: dict, path: str | Path) -> Path:
     try:
         with os.fdopen(fd, "wb") as f:
             try:
-                torch.save({"format": FORMAT, **state}, f)
+                full = {"format": FORMAT, **state}
+                torch.save({**full, "digest": digest(full)}, f)
             except RuntimeError:
                 # torch's zip writer reports a refused write (full disk, file size limit) as a RuntimeError
                 # about stream positions; one more byte written directly gives the system's own reason.
@@ -58,4 +87,6 @@ def load_checkpoint(path: str | Path) -> dict:
     if not isinstance(state, dict) or state.get("format") != FORMAT:
         got = state.get("format") if isinstance(state, dict) else type(state).__name__
         raise CheckpointError(f"{path}: expected checkpoint format {FORMAT!r}, got {got!r}")
+    if "digest" in state and state["digest"] != digest(state):  # checkpoints from before the checksum have none
+        raise CheckpointError(f"{path}: the contents do not match the checkpoint's checksum: a damaged file")
     return state

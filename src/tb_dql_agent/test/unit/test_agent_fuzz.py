@@ -75,8 +75,11 @@ def a_checkpoint(tmp_path_factory) -> bytes:
 @given(st.data())
 def test_a_damaged_checkpoint_is_one_checkpoint_error(tmp_path_factory, data):
     blob = a_checkpoint(tmp_path_factory)
-    how = data.draw(st.sampled_from(["truncate", "prefix", "random"]))
-    if how == "truncate":
+    how = data.draw(st.sampled_from(["truncate", "prefix", "random", "flip"]))
+    if how == "flip":  # one byte anywhere: torch's zip reader alone would load most of these
+        at = data.draw(st.integers(0, len(blob) - 1))
+        damaged = blob[:at] + bytes([blob[at] ^ data.draw(st.integers(1, 255))]) + blob[at + 1 :]
+    elif how == "truncate":
         damaged = blob[: data.draw(st.integers(0, len(blob) - 1))]
     elif how == "prefix":
         damaged = data.draw(st.binary(min_size=1, max_size=64)) + blob
@@ -85,11 +88,15 @@ def test_a_damaged_checkpoint_is_one_checkpoint_error(tmp_path_factory, data):
     path = tmp_path_factory.mktemp("c") / "checkpoint.pt"
     path.write_bytes(damaged)
     try:
-        load_checkpoint(path)
+        state = load_checkpoint(path)
     except CheckpointError as exc:
         assert str(path) in str(exc)
     else:
-        raise AssertionError(f"a {how} checkpoint loaded")
+        # only a flip in bytes torch ignores (zip metadata) may load, and then with every value as saved
+        assert how == "flip", f"a {how} checkpoint loaded"
+        original = tmp_path_factory.mktemp("c") / "original.pt"
+        original.write_bytes(blob)
+        assert state["digest"] == load_checkpoint(original)["digest"]
 
 
 BAG: dict = {}
