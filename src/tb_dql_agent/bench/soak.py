@@ -122,6 +122,8 @@ def plot(rows: list[dict[str, float]], path: Path) -> None:
     a.set_ylabel("env steps/s")
     for name in NODES:
         b.plot(hours, [r[key(name)] for r in rows], label=name)
+    agent = [r[key("/dql_agent")] - r["replay_mb"] for r in rows]
+    b.plot(hours, agent, "--", color="grey", label="/dql_agent less the replay filled")
     b.set_ylabel("resident memory (MB)")
     b.legend()
     c.plot(hours, [r["map_lag_s"] for r in rows], label="/map behind the clock")

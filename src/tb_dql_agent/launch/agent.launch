@@ -20,7 +20,9 @@
   <arg name="params" default="" doc="YAML of further node parameters (config/robot.yaml on a robot)"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
 
-  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" required="$(arg required)"
+  <!-- roslaunch refuses required with respawn: a respawned agent is never required -->
+  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen"
+        required="$(eval str(arg('required')).lower() == 'true' and str(arg('respawn')).lower() != 'true')"
         respawn="$(arg respawn)" respawn_delay="1">
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>

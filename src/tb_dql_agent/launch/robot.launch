@@ -21,6 +21,8 @@
   <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
   <arg name="view_period" default="2.0"/>
   <arg name="bag" default="$(arg out)/run.bag"/>
+  <arg name="respawn" default="false"
+       doc="restart SLAM, the arbiter and the agent if one dies; the agent then resumes its run from out (docs/reliability.md)"/>
   <arg name="use_sim_time" default="false" doc="true only when the bringup is a simulator or a bag with /clock"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
@@ -28,6 +30,7 @@
     <include file="$(find tb_slam)/launch/slam.launch">
       <arg name="particles" value="$(arg particles)"/>
       <arg name="seed" value="$(arg seed)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
     </include>
   </group>
   <group unless="$(eval arg('map') == '')">
@@ -39,11 +42,13 @@
       <arg name="initial_pose" value="$(arg initial_pose)"/>
       <arg name="particles" value="$(arg particles)"/>
       <arg name="seed" value="$(arg seed)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
     </include>
   </group>
   <include file="$(find tb_dwa_assist)/launch/arbiter.launch">
     <arg name="takeover_distance" value="$(eval arg('takeover_distance') if str(arg('assist')).lower() == 'true' else 0.0)"/>
     <arg name="sync_to_clock" value="false"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include file="$(find tb_dql_agent)/launch/agent.launch">
     <arg name="method" value="$(arg method)"/>
@@ -52,7 +57,8 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="params" value="$(arg params)"/>
     <arg name="out" value="$(arg out)"/>
-    <arg name="resume" value="$(arg resume)"/>
+    <arg name="resume" value="$(eval str(arg('resume')).lower() == 'true' or str(arg('respawn')).lower() == 'true')"/>
+    <arg name="respawn" value="$(arg respawn)"/>
     <arg name="evaluate" value="$(arg evaluate)"/>
     <arg name="init_from" value="$(arg init_from)"/>
     <arg name="reset" value="drive"/>

@@ -10,6 +10,8 @@
   <arg name="assisted_replay" default="executed" doc="what replay stores when the DWA drove: executed, skip or dqn"/>
   <arg name="takeover_distance" default="0.17"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
+  <arg name="respawn" default="false"
+       doc="restart the simulator, SLAM, the arbiter and the agent if one dies; the agent then resumes its run"/>
   <arg name="required" default="true"/>
   <arg name="overrides" default="{}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
@@ -27,6 +29,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="noise" value="$(arg noise)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <node if="$(eval arg('map_source') == 'world')" pkg="tb_stage_sim" type="world_map_server" name="world_map_server">
     <param name="world" value="$(arg world)"/>
@@ -34,12 +37,15 @@
   <include if="$(eval arg('map_source') == 'saved')" file="$(find tb_slam)/launch/localization.launch">
     <arg name="map" value="$(arg map)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include if="$(eval arg('map_source') == 'slam')" file="$(find tb_slam)/launch/slam.launch">
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include file="$(find tb_dwa_assist)/launch/arbiter.launch">
     <arg name="takeover_distance" value="$(arg takeover_distance)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include file="$(find tb_dql_agent)/launch/agent.launch">
     <arg name="method" value="$(arg method)"/>
@@ -48,7 +54,8 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="out" value="$(arg out)"/>
     <arg name="reset" value="$(arg reset)"/>
-    <arg name="resume" value="$(arg resume)"/>
+    <arg name="resume" value="$(eval str(arg('resume')).lower() == 'true' or str(arg('respawn')).lower() == 'true')"/>
+    <arg name="respawn" value="$(arg respawn)"/>
     <arg name="assisted_replay" value="$(arg assisted_replay)"/>
     <arg name="cmd_vel_topic" value="/dql/cmd_vel"/>
     <arg name="pose_frame" value="$(arg pose_frame)"/>
