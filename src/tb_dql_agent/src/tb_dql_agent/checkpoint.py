@@ -73,6 +73,9 @@ def save_checkpoint(state: dict, path: str | Path) -> Path:
         os.fsync(dir_fd)
     finally:
         os.close(dir_fd)
+    # A writer killed mid-save (kill -9, power loss) leaves its temporary file: with the replay that is gigabytes.
+    for stale in path.parent.glob(f".{path.name}.*.tmp"):
+        stale.unlink(missing_ok=True)
     return path
 
 

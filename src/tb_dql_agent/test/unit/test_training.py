@@ -109,6 +109,34 @@ def test_interrupted_write_keeps_the_previous_checkpoint(make_trainer, tmp_path,
     assert load_checkpoint(tmp_path / "checkpoint.pt")["format"] == ckpt_module.FORMAT
 
 
+def test_kill_9_during_saves_leaves_a_loadable_checkpoint(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = tmp_path / "checkpoint.pt"
+    writer = (
+        "import sys, torch\n"
+        "from tb_dql_agent.checkpoint import save_checkpoint\n"
+        "i = 0\n"
+        "while True:\n"
+        "    save_checkpoint({'i': i, 'blob': torch.full((4_000_000,), float(i))}, sys.argv[1])\n"
+        "    print(i, flush=True)\n"
+        "    i += 1\n"
+    )
+    for delay in (0.0, 0.013, 0.029, 0.047, 0.071):
+        proc = subprocess.Popen([sys.executable, "-c", writer, str(path)], stdout=subprocess.PIPE, text=True)
+        proc.stdout.readline()  # one checkpoint is complete; the next saves are in progress
+        time.sleep(delay)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        state = load_checkpoint(path)  # the checksum passes: a whole checkpoint, never a mix
+        assert torch.equal(state["blob"], torch.full((4_000_000,), float(state["i"])))
+    ckpt_module.save_checkpoint({"i": -1}, path)
+    assert not list(tmp_path.glob(".checkpoint.pt.*")), "killed writers' temporary files were not cleared"
+
+
 def test_corrupt_and_mismatched_checkpoints(make_trainer, tmp_path):
     path = tmp_path / "checkpoint.pt"
     train(make_trainer(run={"episodes": 2}), tmp_path)
