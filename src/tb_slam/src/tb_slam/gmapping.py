@@ -45,6 +45,7 @@ class GridSlam:
         seed: int = 0,
         static_map: tuple[np.ndarray, GridSpec] | None = None,
         initial_pose: tuple[float, float, float] | None = None,
+        keep_trajectory: bool = True,
     ):
         """sensor: the laser's pose in the base frame. static_map: (cells, spec) for localization on a saved map,
         where initial_pose (map frame) is required."""
@@ -79,6 +80,9 @@ class GridSlam:
         self.last_report: UpdateReport | None = None
         # Trajectory tree: per update, each slot's pose, the slot of the previous update it descends from, and
         # the time and odometry of that update. The best particle's path is found by walking it backwards.
+        # every update's particles and parents, for best_trajectory(): ~1 kB per update, so a long-running node
+        # (which never asks for it) keeps none
+        self.keep_trajectory = keep_trajectory
         self._tree: list[tuple[np.ndarray, np.ndarray, float, np.ndarray]] = []
 
     # --- results ---------------------------------------------------------------------------------------------------
@@ -98,7 +102,9 @@ class GridSlam:
 
     def best_trajectory(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(times, poses, odometry) at every update along the best particle's ancestry: the path its map was built
-        from, which later updates may have corrected (unlike the pose reported at the time)."""
+        from, which later updates may have corrected (unlike the pose reported at the time). Needs keep_trajectory."""
+        if not self.keep_trajectory:
+            raise ValueError("best_trajectory: this filter was made with keep_trajectory=False")
         k = self.best
         times, poses, odoms = [], [], []
         for slot_poses, parents, time, odom in reversed(self._tree):
@@ -159,7 +165,8 @@ class GridSlam:
         if self.localizing:
             self._update(odom, time, beams)
         else:
-            self._tree.append((self.poses.copy(), np.arange(n), time, odom))
+            if self.keep_trajectory:
+                self._tree.append((self.poses.copy(), np.arange(n), time, odom))
             self._register(beams)
             self.updates += 1
             self._map_to_odom = compose(self.poses[self.best], inverse(odom))
@@ -192,7 +199,8 @@ class GridSlam:
         report_entropy = entropy(weights)
         resampled = n_eff < cfg.resample_threshold * cfg.particles
         parent = self._resample(weights) if resampled else np.arange(cfg.particles)
-        self._tree.append((self.poses.copy(), parent, time, odom))
+        if self.keep_trajectory:
+            self._tree.append((self.poses.copy(), parent, time, odom))
         if not self.localizing:
             self._register(beams)
         self.linear_distance = self.angular_distance = 0.0

@@ -111,3 +111,23 @@ def test_non_finite_odometry_is_refused_without_touching_the_filter(maze):
     with pytest.raises(ValueError, match="finite"):
         slam.process((np.nan, 0.0, 0.0), 0.2, beams)
     np.testing.assert_array_equal(slam.poses, before)
+
+
+def test_a_filter_without_its_trajectory_keeps_no_history_and_the_same_estimate(maze):
+    """The node runs for hours: it keeps no per-update history, and its estimate is the same as with it."""
+    a = GridSlam(CONFIG, seed=3)
+    b = GridSlam(CONFIG, seed=3, keep_trajectory=False)
+    config = SimConfig()
+    sim, lidar = Simulator(maze, config, seed=3), config.lidar
+    follower = WaypointFollower(MAZE_TOUR[:2], linear=0.15)
+    for _ in range(60):
+        o = sim.odom_pose
+        for slam in (a, b):
+            beams = slam.beams(sim.scan(), lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+            slam.process((o.x, o.y, o.yaw), sim.time, beams)
+        p = sim.pose
+        sim.step(*follower.command(p.x, p.y, p.yaw))
+    np.testing.assert_array_equal(a.map_to_odom(), b.map_to_odom())
+    assert len(a._tree) == a.updates > 5 and b._tree == []
+    with pytest.raises(ValueError, match="keep_trajectory"):
+        b.best_trajectory()
