@@ -19,7 +19,6 @@ import subprocess
 import sys
 import threading
 import time
-import xmlrpc.client
 from pathlib import Path
 
 PORT = 11471
@@ -90,17 +89,6 @@ class Watch:
         return row
 
 
-def pid_of(name: str) -> int | None:
-    import rosgraph
-
-    try:
-        uri = rosgraph.Master("/soak").lookupNode(name)
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/soak")
-        return int(pid) if code == 1 else None
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
-
-
 def replay_slot_bytes() -> float:
     from tb_dql_agent.config import load_config
     from tb_dql_agent.replay import ReplayBuffer
@@ -165,8 +153,10 @@ def main() -> int:
     )
     import rospy
 
+    from tb_slam.ros_util import node_pid
+
     for _ in range(100):  # the master comes up with the launch
-        if pid_of("/rosout") is not None:
+        if node_pid("/rosout") is not None:
             break
         time.sleep(0.2)
     rospy.init_node("soak", disable_signals=True)
@@ -185,7 +175,7 @@ def main() -> int:
             last_steps, last_wall = row["env_steps"], wall
             row["replay_mb"] = (row["env_steps"] + row["episodes"]) * slot / 2**20
             for name in NODES:
-                pid = pid_of(name)
+                pid = node_pid(name)
                 row[key(name)] = rss_mb(pid) if pid else float("nan")
             rows.append(row)
             with open(csv_path, "w", newline="") as f:

@@ -12,7 +12,6 @@ import signal
 import threading
 import time
 import unittest
-import xmlrpc.client
 from pathlib import Path
 
 import rosgraph
@@ -22,20 +21,12 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 
 from tb_msgs.msg import EpisodeMetrics
+from tb_slam.ros_util import node_pid
 
 NODES = ["/stage_sim", "/world_map_server", "/slam", "/dwa_arbiter", "/dql_agent"]
 # the victim, and how long (wall s) after the kill commands already decided may still arrive: SLAM is judged
 # missing after the arbiter's wall_timeout (1 s); a dead simulator after one unanswered command (0.5 s)
 VICTIMS = [("/dwa_arbiter", 0.3), ("/slam", 1.6), ("/stage_sim", 0.8)]
-
-
-def pid_of(name: str) -> int | None:
-    try:
-        uri = rosgraph.Master("/test_faults").lookupNode(name)
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test_faults")
-        return int(pid) if code == 1 else None
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
 
 
 def wait(condition, seconds: float) -> bool:
@@ -74,17 +65,17 @@ class TestFaults(unittest.TestCase):
         self.assertTrue(wait(lambda: episodes() >= 2, 120), "training did not get to episode 2")
         publishers = dict(rosgraph.Master("/test_faults").getSystemState()[0])
         self.assertEqual(publishers.get("/cmd_vel"), ["/dwa_arbiter"], "the arbiter must be the only /cmd_vel source")
-        pids = {n: pid_of(n) for n in NODES}
+        pids = {n: node_pid(n) for n in NODES}
         self.assertNotIn(None, pids.values(), pids)
 
         for victim, grace in VICTIMS:
             reached = episodes()
             killed = time.monotonic()
             os.kill(pids[victim], signal.SIGKILL)
-            back = wait(lambda v=victim: (p := pid_of(v)) is not None and p != pids[v], 60)
+            back = wait(lambda v=victim: (p := node_pid(v)) is not None and p != pids[v], 60)
             self.assertTrue(back, f"{victim} was not respawned")
             returned = time.monotonic()
-            pids[victim] = pid_of(victim)
+            pids[victim] = node_pid(victim)
             self.assertTrue(
                 wait(lambda r=reached: episodes() >= r + 2, 150), f"training did not go on after {victim} came back"
             )
@@ -115,7 +106,7 @@ class TestFaults(unittest.TestCase):
             )
             for name in NODES:
                 if name != victim:
-                    self.assertEqual(pid_of(name), pids[name], f"{name} died when {victim} was killed")
+                    self.assertEqual(node_pid(name), pids[name], f"{name} died when {victim} was killed")
 
         rows = []
         with open(out / "metrics.csv") as f:

@@ -7,26 +7,16 @@ import shutil
 import signal
 import threading
 import unittest
-import xmlrpc.client
 from pathlib import Path
 
-import rosgraph
 import rospy
 import rostest
 
 from tb_dql_agent.checkpoint import load_checkpoint
 from tb_msgs.msg import EpisodeMetrics
+from tb_slam.ros_util import node_pid
 
 EPISODES = 5
-
-
-def agent_pid() -> int | None:
-    try:
-        uri = rosgraph.Master("/test_kill_resume").lookupNode("/dql_agent")
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test_kill_resume")
-        return int(pid) if code == 1 else None
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
 
 
 def wait(condition, seconds: float) -> bool:
@@ -44,7 +34,7 @@ class TestKillResume(unittest.TestCase):
         metrics: list[EpisodeMetrics] = []
         rospy.Subscriber("/dql/episode_metrics", EpisodeMetrics, metrics.append)
         self.assertTrue(wait(lambda: any(m.episode == 2 for m in metrics), 120), "episode 2 never finished")
-        first = agent_pid()
+        first = node_pid("/dql_agent", "/test_kill_resume")
         self.assertIsNotNone(first)
         threading.Event().wait(0.3)  # into episode 3 (or later): killed between checkpoints
         os.kill(first, signal.SIGKILL)
@@ -54,7 +44,10 @@ class TestKillResume(unittest.TestCase):
         at_kill = len(load_checkpoint(out / "at_kill.pt")["metrics"])
         self.assertGreaterEqual(at_kill, reported - 1, "more than the current episode would be lost")
 
-        self.assertTrue(wait(lambda: (p := agent_pid()) is not None and p != first, 60), "the agent was not respawned")
+        self.assertTrue(
+            wait(lambda: (p := node_pid("/dql_agent", "/test_kill_resume")) is not None and p != first, 60),
+            "the agent was not respawned",
+        )
         done = wait(lambda: any(m.episode == EPISODES for m in metrics), 150)
         self.assertTrue(done, f"the respawned agent did not reach episode {EPISODES}")
         self.assertTrue(wait(lambda: len(load_checkpoint(saved)["metrics"]) == EPISODES, 20))

@@ -21,15 +21,20 @@ class _Transport(xmlrpc.client.Transport):
         return connection
 
 
-def node_alive(name: str, caller: str = "/tb_slam", timeout: float = 2.0) -> bool:
-    """True while node `name` answers. The master alone cannot tell: it keeps a node's record after the process
-    exits if the node had subscribed to a parameter (rospy does so for /use_sim_time)."""
+def node_pid(name: str, caller: str = "/tb_slam", timeout: float = 2.0) -> int | None:
+    """The process id of node `name` while it answers, else None. The master alone cannot tell: it keeps a node's
+    record after the process exits if the node had subscribed to a parameter (rospy does so for /use_sim_time)."""
     try:
         uri = rosgraph.Master(caller).lookupNode(name)
     except (rosgraph.MasterError, OSError):
-        return False
+        return None
     try:
-        code, _, _ = xmlrpc.client.ServerProxy(uri, transport=_Transport(timeout)).getPid(caller)
-        return code == 1
+        code, _, pid = xmlrpc.client.ServerProxy(uri, transport=_Transport(timeout)).getPid(caller)
+        return int(pid) if code == 1 else None
     except (OSError, xmlrpc.client.Error):
-        return False
+        return None
+
+
+def node_alive(name: str, caller: str = "/tb_slam", timeout: float = 2.0) -> bool:
+    """True while node `name` answers (see node_pid)."""
+    return node_pid(name, caller, timeout) is not None
