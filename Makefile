@@ -20,12 +20,12 @@ demo: build
 	@mkdir -p $(OUT)
 	@$(ENV) && roslaunch tb_stage_sim demo.launch out:=$(OUT)/demo_maze.png 2>&1 | grep -v '^\s*$$' | tail -20 || true
 	@test -s $(OUT)/demo_maze.png && echo "demo: wrote $(OUT)/demo_maze.png"
-	@$(ENV) && python -m tb_dql_agent.train --method dynamic --episodes $(DEMO_EPISODES) --out $(OUT)/demo_train --quiet
-	@$(ENV) && roslaunch tb_dql_agent train.launch evaluate:=$(OUT)/demo_train/checkpoint.pt episodes:=$(EVAL_EPISODES) \
+	@$(ENV) && python -m tb_bringup.train --method dynamic --episodes $(DEMO_EPISODES) --out $(OUT)/demo_train --quiet
+	@$(ENV) && roslaunch tb_bringup train.launch evaluate:=$(OUT)/demo_train/checkpoint.pt episodes:=$(EVAL_EPISODES) \
 		out:=$(OUT)/demo_eval record:=true 2>&1 | grep -E 'episode [0-9]+:|done' || true
 	@test -s $(OUT)/demo_eval/eval.csv || { echo "demo: the evaluation through the ROS graph wrote no eval.csv"; exit 1; }
-	@$(ENV) && python -m tb_dql_agent.analyze $(OUT)/demo_train -o $(OUT)/demo_train > $(OUT)/demo_train.log
-	@$(ENV) && python -m tb_dql_agent.analyze $(OUT)/demo_eval/run.bag -o $(OUT)/demo_eval > $(OUT)/demo_eval.log
+	@$(ENV) && python -m tb_bringup.analyze $(OUT)/demo_train -o $(OUT)/demo_train > $(OUT)/demo_train.log
+	@$(ENV) && python -m tb_bringup.analyze $(OUT)/demo_eval/run.bag -o $(OUT)/demo_eval > $(OUT)/demo_eval.log
 	@{ echo "# Demo: dynamic-ε DQL in arena_4x4"; echo; \
 	   echo "Training, $(DEMO_EPISODES) episodes in-process ($(OUT)/demo_train/fig4.png):"; echo; \
 	   grep '^|' $(OUT)/demo_train.log; echo; \
@@ -44,7 +44,7 @@ test-ros:
 	@$(ENV) && catkin_test_results build/test_results --verbose || { grep -E 'FAIL|ERROR|Traceback' -A5 test-ros.log | head -80; exit 1; }
 
 test-core:
-	@$(ENV) && python -m pytest -q src/*/test tests
+	@$(ENV) && python -m pytest -q
 
 bench: build
 	@$(ENV) && for b in src/*/bench/*.py; do echo "== $$b"; python $$b; done

@@ -15,5 +15,8 @@ if grep -q '^export PYTHONPATH=' "$cached" && ! grep -q "^export PYTHONPATH=.*$r
   source tools/env.sh
   catkin_make --force-cmake "${args[@]}"
 fi
-# Compile tb_slam's numba kernels into the cache now, not on a node's first scan.
+# Compile tb_slam's numba kernels into the cache now, not on a node's first scan (with the devel space that the
+# build just made: the environment sourced above may predate it).
+# shellcheck disable=SC1091
+source tools/env.sh
 python -m tb_slam.warmup

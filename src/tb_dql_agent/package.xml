@@ -9,13 +9,19 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
   <depend>tb_msgs</depend>
-  <depend>tb_stage_sim</depend>
-  <exec_depend>tb_slam</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>tb_common</exec_depend>
+  <exec_depend>tb_slam</exec_depend>  <!-- OccupancyGrid conversion for goals on /map -->
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>python3-torch</exec_depend>
+  <!-- tb_stage_sim also at run time for ~goal_source: world (simulation only; imported where it is chosen) -->
   <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>tb_stage_sim</test_depend>
 </package>

@@ -20,4 +20,7 @@
   <depend>tb_msgs</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>tb_stage_sim</test_depend>
 </package>

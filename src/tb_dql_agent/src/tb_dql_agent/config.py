@@ -7,8 +7,8 @@ from pathlib import Path
 
 import yaml
 
-from tb_stage_sim.config import constraint, from_dict, positive, unit_interval
-from tb_stage_sim.errors import ConfigError
+from tb_common.config import ConfigError, constraint, from_dict, positive, unit_interval
+from tb_common.paths import share
 
 METHODS = ("static", "scenario", "dynamic")
 
@@ -101,6 +101,11 @@ class TrainConfig:
                 f"exploration.epsilon_min ({self.exploration.epsilon_min}) exceeds exploration.epsilon_start "
                 f"({self.exploration.epsilon_start})"
             )
+
+
+def default_config_path() -> Path:
+    """The training config this package ships (config/train.yaml)."""
+    return share("tb_dql_agent", "config", "train.yaml")
 
 
 def load_config(path: str | Path | None = None, overrides: dict | None = None) -> TrainConfig:

@@ -18,16 +18,16 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
+from tb_common.ros.clock import stamp_order
+from tb_common.ros.tf import TF_ERRORS, corrected_pose, lookup_wall, odometry_pose
+from tb_common.stamps import Order
 from tb_dql_agent.actions import command
-from tb_dql_agent.envs import EpisodeInterruptedError, StepResult
+from tb_dql_agent.env import EpisodeInterruptedError, StepResult
 from tb_dql_agent.observation import ScanError
 from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
-from tb_stage_sim.kinematics import compose_pose
-from tb_stage_sim.kinematics import yaw_from_quaternion as yaw_of
 
 Pose = tuple[float, float, float]
-FUTURE_TOLERANCE = 10.0  # s: how far a scan may be dated ahead of this node's clock (whose /clock thread may lag)
 
 
 class RosEnv:
@@ -96,15 +96,16 @@ class RosEnv:
             rospy.logerr_throttle(5.0, f"/scan: expected {self.beams} ranges, got {len(msg.ranges)}; message dropped")
             return
         now = rospy.Time.now()
-        if not now.is_zero() and (msg.header.stamp - now).to_sec() > FUTURE_TOLERANCE:
-            # buffered on the connection of a simulator that died, dated on its clock
-            rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} is ahead of the clock; dropped")
-            return
         with self.cond:
-            if self.scan is not None and msg.header.stamp < self.scan.header.stamp:
-                if (self.scan.header.stamp - now).to_sec() <= 1.0:  # the clock did not go back: a late message
-                    rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} out of order; dropped")
-                    return
+            arrival = stamp_order(msg.header.stamp, None if self.scan is None else self.scan.header.stamp, now)
+            if arrival is Order.AHEAD:
+                # buffered on the connection of a simulator that died, dated on its clock
+                rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} is ahead of the clock; dropped")
+                return
+            if arrival is Order.LATE:
+                rospy.logwarn_throttle(5.0, f"/scan at {msg.header.stamp.to_sec():.3f} out of order; dropped")
+                return
+            if arrival is Order.CLOCK_BACK:
                 rospy.logwarn(
                     f"/scan went back in time by {(self.scan.header.stamp - msg.header.stamp).to_sec():.3f} s "
                     "(simulator restarted?): the episode is played again"
@@ -195,8 +196,7 @@ class RosEnv:
             raise ScanError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
         if self.pose_frame:
             return ranges, self._tf_pose(odom), collided
-        p = odom.pose.pose
-        return ranges, (p.position.x, p.position.y, yaw_of(p.orientation)), collided
+        return ranges, odometry_pose(odom), collided
 
     def _tf_pose(self, odom: Odometry) -> Pose:
         """The robot in pose_frame: the odometry pose of the scan's instant composed with the latest pose_frame ->
@@ -204,17 +204,11 @@ class RosEnv:
         dated after the scan would add latency and change nothing."""
         frame = odom.header.frame_id or "odom"
         # Wall time, and only until the first correction arrives: in lockstep nothing moves while we wait.
-        for _ in range(40):
-            if self.tf_buffer.can_transform(self.pose_frame, frame, rospy.Time(0)):
-                break
-            threading.Event().wait(0.05)
         try:
-            t = self.tf_buffer.lookup_transform(self.pose_frame, frame, rospy.Time(0)).transform
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
+            t = lookup_wall(self.tf_buffer, self.pose_frame, frame, rospy.Time(0), timeout=2.0, poll=0.05)
+        except TF_ERRORS as exc:
             raise EpisodeInterruptedError(f"tf {self.pose_frame} -> {frame} (is SLAM running?): {exc}") from None
-        p = odom.pose.pose
-        correction = (t.translation.x, t.translation.y, yaw_of(t.rotation))
-        return compose_pose(correction, (p.position.x, p.position.y, yaw_of(p.orientation)))
+        return corrected_pose(t.transform, odom)
 
     def _latest_stamp(self) -> rospy.Time:
         with self.cond:

@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import csv
-import dataclasses
-import io
 import math
-import os
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +15,7 @@ from tb_dql_agent.actions import ANGULAR, N_ACTIONS
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
-from tb_dql_agent.envs import Env, EpisodeInterruptedError
+from tb_dql_agent.env import Env, EpisodeInterruptedError
 from tb_dql_agent.exploration import (
     DynamicEpsilon,
     EpisodeSummary,
@@ -28,33 +24,9 @@ from tb_dql_agent.exploration import (
     StaticDecay,
     ViolationCounter,
 )
+from tb_dql_agent.metrics import EpisodeMetrics, append_metrics_row, write_metrics_csv
 from tb_dql_agent.replay import ReplayBuffer
 from tb_dql_agent.task import GoalSampler, NavigationTask
-
-
-@dataclass(frozen=True)
-class EpisodeMetrics:
-    episode: int
-    steps: int
-    goals: int
-    collision: bool
-    timeout: bool
-    violations: int
-    epsilon: float  # the ε the episode was played with
-    goal_rate: float  # cumulative goals reached / goals assigned, after this episode
-    goal_rate_trend: float
-    decision: str  # what the exploration method did to ε after this episode
-    episode_return: float
-    loss: float
-    total_goals: int
-    env_steps: int
-    method: str
-    seed: int
-    assisted_steps: int = 0  # steps another controller drove (DWA arbiter)
-    takeovers: int = 0  # times another controller took over from the DQN (runs of assisted steps)
-
-
-FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
 
 
 def make_exploration(cfg: ExplorationConfig) -> Exploration:
@@ -251,40 +223,6 @@ class Trainer:
                 self.replay.load_state_dict({k: v.numpy() for k, v in state["replay"].items()})
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:
             raise CheckpointError(f"{source}: checkpoint does not fit this agent: {exc}") from None
-
-
-def write_metrics_csv(metrics: list[EpisodeMetrics], path: Path) -> None:
-    tmp = path.with_suffix(".csv.tmp")
-    try:
-        with open(tmp, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=FIELDS)
-            writer.writeheader()
-            writer.writerows(asdict(m) for m in metrics)
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{path}: could not write the metrics: {exc.strerror or exc}") from None
-
-
-def append_metrics_row(m: EpisodeMetrics, path: Path) -> None:
-    """One episode's row, whole or not at all: a refused write (full disk) is cut back, so the file never ends in
-    half a row; the checkpoint still holds every episode and a resume rewrites the file from it."""
-    line = io.StringIO(newline="")
-    csv.DictWriter(line, fieldnames=FIELDS).writerow(asdict(m))
-    data = memoryview(line.getvalue().encode())
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)  # unbuffered: nothing left to flush at close
-    size = os.fstat(fd).st_size
-    try:
-        while data:
-            data = data[os.write(fd, data) :]
-    except OSError as exc:
-        os.ftruncate(fd, size)
-        raise OSError(
-            f"{path}: could not append episode {m.episode}: {exc.strerror or exc}; "
-            "the run stops, resume continues from the last checkpoint"
-        ) from None
-    finally:
-        os.close(fd)
 
 
 def train(

@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from tb_stage_sim.config import constraint, from_dict, non_negative, positive, unit_interval
-from tb_stage_sim.errors import ConfigError
+from tb_common.config import ConfigError, constraint, from_dict, non_negative, positive, unit_interval
 
 
 @dataclass(frozen=True)

@@ -15,10 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tb_common.se2 import compose_array, inverse_array, wrap_array
 from tb_slam import kernels
 from tb_slam.config import SlamConfig
 from tb_slam.grid import GridSpec, ternary
-from tb_slam.motion import MotionModel, compose, inverse, wrap
+from tb_slam.motion import MotionModel
 from tb_slam.resampling import entropy, neff, normalized, slot_assignment, systematic
 from tb_slam.scan import Beams, prepare
 
@@ -137,7 +138,7 @@ class GridSlam:
         self.poses = self.motion.sample(self.poses, odom, self.odom, self.rng)
         move = odom - self.odom
         self.linear_distance += float(np.hypot(move[0], move[1]))
-        self.angular_distance += float(abs(wrap(move[2])))
+        self.angular_distance += float(abs(wrap_array(move[2])))
         self.odom = odom
         due = (
             self.linear_distance >= cfg.linear_update
@@ -157,7 +158,7 @@ class GridSlam:
             spread = np.array([self.config.initial_spread_xy] * 2 + [self.config.initial_spread_yaw])
             self.poses = self.initial_pose + self.rng.normal(0.0, 1.0, (n, 3)) * spread
             self.poses[0] = self.initial_pose
-            self.poses[:, 2] = wrap(self.poses[:, 2])
+            self.poses[:, 2] = wrap_array(self.poses[:, 2])
         else:
             self.poses = np.repeat(odom[None], n, axis=0)
         self.odom = self.update_odom = odom
@@ -169,7 +170,7 @@ class GridSlam:
                 self._tree.append((self.poses.copy(), np.arange(n), time, odom))
             self._register(beams)
             self.updates += 1
-            self._map_to_odom = compose(self.poses[self.best], inverse(odom))
+            self._map_to_odom = compose_array(self.poses[self.best], inverse_array(odom))
         return True
 
     def _update(self, odom: np.ndarray, time: float, beams: Beams) -> None:
@@ -189,7 +190,7 @@ class GridSlam:
             cfg.iterations,
             cfg.minimum_score,
         )
-        poses[:, 2] = wrap(poses[:, 2])
+        poses[:, 2] = wrap_array(poses[:, 2])
         self.poses = poses
         self.log_weights += likes
         self.weight_sums += likes
@@ -207,7 +208,7 @@ class GridSlam:
         self.last_update_time = time
         self.update_odom = odom
         self.updates += 1
-        self._map_to_odom = compose(self.poses[self.best], inverse(odom))
+        self._map_to_odom = compose_array(self.poses[self.best], inverse_array(odom))
         self.last_report = UpdateReport(
             time,
             n_eff,

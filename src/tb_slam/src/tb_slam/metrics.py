@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tb_common.se2 import compose_array, relative_array, wrap_array
 from tb_slam.grid import FREE, OCCUPIED
-from tb_slam.motion import compose, relative, wrap
 
 
 def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
@@ -96,7 +96,7 @@ def along_odometry(
     """Poses at `times`: each from the latest key pose at or before it, moved by the odometry since (GMapping
     corrects the pose only at updates; in between, odometry carries it)."""
     k = np.clip(np.searchsorted(key_times, times, side="right") - 1, 0, len(key_times) - 1)
-    return compose(key_poses[k], relative(key_odom[k], odom))
+    return compose_array(key_poses[k], relative_array(key_odom[k], odom))
 
 
 def ate(estimate: np.ndarray, truth: np.ndarray) -> float:
@@ -157,10 +157,10 @@ def relations_error(
         return k
 
     a, b = poses[index(relations[:, 0])], poses[index(relations[:, 1])]
-    est = relative(a, b)
-    err = relative(relations[:, 2:5], est)
+    est = relative_array(a, b)
+    err = relative_array(relations[:, 2:5], est)
     trans = np.hypot(err[:, 0], err[:, 1])
-    rot = np.abs(wrap(err[:, 2]))
+    rot = np.abs(wrap_array(err[:, 2]))
     return RelationsError(
         len(relations),
         float(trans.mean()),

@@ -1,6 +1,6 @@
 import pytest
 
-from tb_stage_sim.config import SimConfig, from_dict
+from tb_stage_sim.config import noise_profile
 from tb_stage_sim.world import load_world
 
 
@@ -11,6 +11,4 @@ def maze():
 
 @pytest.fixture(scope="session")
 def realistic():
-    from slam_helpers import noise_profile
-
-    return from_dict(SimConfig, noise_profile("realistic"))
+    return noise_profile("realistic")

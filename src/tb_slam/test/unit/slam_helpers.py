@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import yaml
 
 from tb_slam import kernels
 from tb_slam.grid import GridSpec
@@ -13,12 +10,6 @@ from tb_slam.scan import Beams, prepare
 from tb_stage_sim.config import SimConfig
 from tb_stage_sim.simulator import Pose2D, Simulator
 from tb_stage_sim.world import World
-
-SIM_CONFIG_DIR = Path(__file__).resolve().parents[3] / "tb_stage_sim" / "config"
-
-
-def noise_profile(name: str) -> dict:
-    return yaml.safe_load((SIM_CONFIG_DIR / f"noise_{name}.yaml").read_text())
 
 
 def scan_at(world: World, pose: tuple[float, float, float], config: SimConfig | None = None, seed: int = 0) -> Beams:

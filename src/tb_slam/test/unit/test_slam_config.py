@@ -1,7 +1,7 @@
 import pytest
 
+from tb_common.config import ConfigError
 from tb_slam.config import SlamConfig, slam_config
-from tb_stage_sim.errors import ConfigError
 
 
 def test_turtlebot3_gmapping_params_load_as_they_are():

@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 from slam_helpers import map_from, scan_at, sensor_of
 
+from tb_common.se2 import wrap_array
 from tb_slam import kernels
 from tb_slam.grid import GridSpec
-from tb_slam.motion import wrap
 
 SPEC = GridSpec.from_bounds(-1.0, -1.0, 4.0, 3.0, 0.05)
 MATCH = {"max_urange": 3.0, "step": 1, "kernel": 1, "sigma": 0.05, "lsigma": 0.075}
@@ -39,7 +39,7 @@ def test_matcher_recovers_a_known_pose_offset(maze, pose, offset):
     beams = scan_at(maze, pose)
     x, y, th, score = _optimize(cells, np.add(pose, offset), beams, sigma=0.01)
     assert np.hypot(x - pose[0], y - pose[1]) < 0.015
-    assert abs(wrap(th - pose[2])) < 0.03
+    assert abs(wrap_array(th - pose[2])) < 0.03
     assert score > 0.8 * beams.valid  # almost every beam found its wall again
 
 

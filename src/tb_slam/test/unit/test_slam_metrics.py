@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from tb_common.se2 import compose_array
 from tb_slam.metrics import ate, relations_error, score_map, visible_walls
-from tb_slam.motion import compose
 
 
 def _box(h=12, w=14):
@@ -65,7 +65,7 @@ def test_ate_and_relations():
     err = relations_error(times, stretched, rel)
     assert np.isclose(err.translation_mean, 0.05) and err.rotation_mean < 1e-12
     # the metric does not depend on the frame the trajectory is given in
-    moved = compose(np.array([5.0, -3.0, 1.0]), stretched)
+    moved = compose_array(np.array([5.0, -3.0, 1.0]), stretched)
     assert np.isclose(relations_error(times, moved, rel).translation_mean, 0.05)
     with pytest.raises(ValueError, match="no pose within"):
         relations_error(times, truth, np.array([[10.0, 13.5, 1.0, 0.0, 0.0]]))

@@ -1,9 +1,6 @@
-"""Errors raised for bad user input; each message names the file or field, the expected and the received value."""
+"""Errors raised for bad simulator input; each message names the file or field, the expected and the received value.
+(Configuration errors are tb_common.config.ConfigError, shared by every package.)"""
 
 
 class WorldError(ValueError):
     """A world file is missing, malformed or describes impossible geometry."""
-
-
-class ConfigError(ValueError):
-    """A simulator configuration value is missing or out of range."""

@@ -7,11 +7,10 @@ from dataclasses import dataclass
 
 from numba import njit
 
+from tb_common import se2
 
-@njit(cache=True)
-def wrap_angle(a: float) -> float:
-    """Angle in [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+# tb_common's wrap, compiled for the kernels below that call it
+wrap_angle = njit(cache=True)(se2.wrap_angle)
 
 
 @njit(cache=True)
@@ -48,23 +47,3 @@ def check_command(v: float, w: float, max_linear: float, max_angular: float) -> 
             f"(|v| <= {max_linear}, |w| <= {max_angular}): ({cv:.3f}, {cw:.3f})",
         )
     return CommandCheck(v, w, "")
-
-
-def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
-    """(x, y, z, w) of a rotation about z, as the simulator publishes it."""
-    return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
-
-
-def yaw_from_quaternion(q) -> float:
-    """Yaw of anything with x, y, z, w attributes (geometry_msgs/Quaternion, or the tuple's names). The form that
-    does not assume |q| = 1: a message's quaternion is often a little off unit length (float32 round trips,
-    hand-written poses), and 1 - 2(y² + z²) would then turn it into a different yaw."""
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
-
-
-def compose_pose(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple[float, float, float]:
-    """a ∘ b for SE(2) poses (x, y, yaw): b given in a's frame, returned in a's parent frame."""
-    ax, ay, ath = a
-    bx, by, bth = b
-    c, s = math.cos(ath), math.sin(ath)
-    return ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle(ath + bth)

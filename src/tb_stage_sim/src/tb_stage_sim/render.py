@@ -18,6 +18,7 @@ import numpy as np
 from matplotlib.patches import Circle as CirclePatch
 from matplotlib.patches import Polygon as PolygonPatch
 
+from tb_common import burger
 from tb_stage_sim.config import LidarConfig
 from tb_stage_sim.errors import WorldError
 from tb_stage_sim.kinematics import integrate_arc
@@ -71,7 +72,7 @@ def render_scene(
     robot: tuple[float, float, float] | None = None,
     scan: np.ndarray | None = None,
     lidar: LidarConfig | None = None,
-    robot_radius: float = 0.105,
+    robot_radius: float = burger.RADIUS,
     arcs: Sequence[tuple[np.ndarray, bool]] | None = None,
     chosen: np.ndarray | None = None,
     takeovers: Sequence[tuple[float, float]] | None = None,

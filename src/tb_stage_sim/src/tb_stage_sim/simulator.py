@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from tb_common import se2
 from tb_stage_sim.collision import advance, disc_clearance
 from tb_stage_sim.config import SimConfig
 from tb_stage_sim.errors import WorldError
@@ -15,8 +17,9 @@ from tb_stage_sim.lidar import Lidar
 from tb_stage_sim.world import World
 
 
-@dataclass(frozen=True)
-class Pose2D:
+class Pose2D(NamedTuple):
+    """(x, y, yaw), so tb_common.se2 takes it as it is."""
+
     x: float
     y: float
     yaw: float
@@ -28,17 +31,6 @@ class StepResult:
     collided: bool
     contact: tuple[float, float] | None
     command_problem: str  # empty when the command was used as given
-
-
-def compose(a: Pose2D, b: Pose2D) -> Pose2D:
-    """a * b: pose b expressed in frame a, brought to a's parent frame."""
-    c, s = math.cos(a.yaw), math.sin(a.yaw)
-    return Pose2D(a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrap_angle(a.yaw + b.yaw))
-
-
-def inverse(a: Pose2D) -> Pose2D:
-    c, s = math.cos(a.yaw), math.sin(a.yaw)
-    return Pose2D(-c * a.x - s * a.y, s * a.x - c * a.y, wrap_angle(-a.yaw))
 
 
 class Simulator:
@@ -89,7 +81,7 @@ class Simulator:
                 f"in world '{self.world.name}'"
             )
         self._x, self._y, self._th = pose.x, pose.y, wrap_angle(pose.yaw)
-        rel = compose(inverse(self.spawn), self.pose)
+        rel = Pose2D(*se2.relative(self.spawn, self.pose))
         self._ox, self._oy, self._oth = rel.x, rel.y, rel.yaw
         self._v = self._w = 0.0
 

@@ -10,6 +10,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from tb_common import burger
+from tb_common.paths import share
 from tb_stage_sim.errors import WorldError
 from tb_stage_sim.geometry import (
     box_corners,
@@ -20,7 +22,12 @@ from tb_stage_sim.geometry import (
     segments_of_polygon,
 )
 
-WORLDS_DIR = Path(__file__).resolve().parents[2] / "worlds"
+
+def worlds_dir() -> Path:
+    """The worlds this package ships (share/tb_stage_sim/worlds in an install space)."""
+    return share("tb_stage_sim", "worlds")
+
+
 _TOP_LEVEL_KEYS = {"name", "description", "bounds", "walls", "boxes", "polygons", "circles", "spawn", "goals"}
 _EPS = 1e-9
 
@@ -102,7 +109,7 @@ class World:
 
 
 def available_worlds() -> list[str]:
-    return sorted(p.stem for p in WORLDS_DIR.glob("*.yaml"))
+    return sorted(p.stem for p in worlds_dir().glob("*.yaml"))
 
 
 def resolve_world(name_or_path: str) -> Path:
@@ -112,13 +119,13 @@ def resolve_world(name_or_path: str) -> Path:
         if not path.is_file():
             raise WorldError(f"{name_or_path}: world file not found")
         return path
-    shipped = WORLDS_DIR / f"{name_or_path}.yaml"
+    shipped = worlds_dir() / f"{name_or_path}.yaml"
     if not shipped.is_file():
         raise WorldError(f"unknown world '{name_or_path}'; available worlds: {', '.join(available_worlds())}")
     return shipped
 
 
-def load_world(name_or_path: str, robot_radius: float = 0.105) -> World:
+def load_world(name_or_path: str, robot_radius: float = burger.RADIUS) -> World:
     path = resolve_world(name_or_path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -177,7 +184,7 @@ class _Reader:
         return value
 
 
-def parse_world(data: Any, source: str, robot_radius: float = 0.105) -> World:
+def parse_world(data: Any, source: str, robot_radius: float = burger.RADIUS) -> World:
     r = _Reader(source)
     if not isinstance(data, dict):
         raise WorldError(f"{source}: expected a YAML mapping at the top level, got {type(data).__name__}")

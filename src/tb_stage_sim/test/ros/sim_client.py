@@ -10,7 +10,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
-from tb_stage_sim.kinematics import yaw_from_quaternion as yaw_of
+from tb_common.se2 import yaw_from_quaternion as yaw_of
 
 
 class SimClient:

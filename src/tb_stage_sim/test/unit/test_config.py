@@ -1,7 +1,7 @@
 import pytest
 
-from tb_stage_sim.config import SimConfig, from_dict
-from tb_stage_sim.errors import ConfigError
+from tb_common.config import ConfigError, from_dict
+from tb_stage_sim.config import SimConfig
 
 
 def test_defaults_are_the_burger_and_lds01():

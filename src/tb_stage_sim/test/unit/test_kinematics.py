@@ -59,10 +59,10 @@ def test_odometry_equals_truth_without_noise():
     for _ in range(30):
         sim.step(0.2, -0.5)
     # odom is anchored at the spawn pose
-    from tb_stage_sim.simulator import compose
+    from tb_common.se2 import compose
 
     back = compose(Pose2D(0.5, -0.5, 1.0), sim.odom_pose)
-    assert (back.x, back.y, back.yaw) == pytest.approx((sim.pose.x, sim.pose.y, sim.pose.yaw), abs=1e-12)
+    assert back == pytest.approx((sim.pose.x, sim.pose.y, sim.pose.yaw), abs=1e-12)
 
 
 def test_check_command():

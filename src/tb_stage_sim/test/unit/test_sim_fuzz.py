@@ -8,8 +8,9 @@ import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
+from tb_common.se2 import quaternion_from_yaw, yaw_from_quaternion
 from tb_stage_sim.errors import WorldError
-from tb_stage_sim.kinematics import check_command, quaternion_from_yaw, yaw_from_quaternion
+from tb_stage_sim.kinematics import check_command
 from tb_stage_sim.world import load_world, resolve_world
 
 SHIPPED = {name: resolve_world(name).read_bytes() for name in ("arena_4x4", "maze_physical")}

@@ -1,0 +1,330 @@
+import csv
+import dataclasses
+
+import pytest
+import torch
+from bringup_helpers import small_config
+
+from tb_bringup.train import main as train_main
+from tb_common.config import ConfigError
+from tb_dql_agent import checkpoint as ckpt_module
+from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
+from tb_dql_agent.config import default_config_path, load_config
+from tb_dql_agent.env import EpisodeInterruptedError
+from tb_dql_agent.trainer import train
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_training_runs_and_counts(make_trainer, tmp_path):
+    trainer = make_trainer()
+    metrics = train(trainer, tmp_path)
+    assert [m.episode for m in metrics] == list(range(1, 7))
+    assert metrics[-1].env_steps == sum(m.steps for m in metrics)
+    assert all(m.collision or m.timeout for m in metrics)
+    assert trainer.agent.updates == metrics[-1].env_steps - 63  # one update per step once 64 are stored
+    assert len(rows(tmp_path / "metrics.csv")) == 6
+
+
+def test_stop_and_resume_equals_uninterrupted_run(make_trainer, tmp_path):
+    straight = tmp_path / "straight"
+    train(make_trainer(), straight)
+    split = tmp_path / "split"
+    train(make_trainer(run={"episodes": 3}), split)
+    resumed = make_trainer()
+    train(resumed, split, resume=True)
+    assert rows(split / "metrics.csv") == rows(straight / "metrics.csv")
+    a, b = load_checkpoint(split / "checkpoint.pt"), load_checkpoint(straight / "checkpoint.pt")
+    for name, tensor in a["agent"]["q"].items():
+        assert torch.equal(tensor, b["agent"]["q"][name]), name
+
+
+def test_init_from_starts_with_the_other_runs_networks_and_fresh_counters(make_trainer, tmp_path):
+    source = tmp_path / "sim"
+    train(make_trainer(run={"episodes": 3}), source)
+    saved = load_checkpoint(source / "checkpoint.pt")
+    warm = make_trainer(run={"episodes": 1})
+    captured = {}
+    original = warm.run_episode
+
+    def first_episode(*args, **kwargs):  # the weights as the first episode begins
+        captured.setdefault("q", {k: v.clone() for k, v in warm.agent.state_dict()["q"].items()})
+        return original(*args, **kwargs)
+
+    warm.run_episode = first_episode
+    metrics = train(warm, tmp_path / "robot", init_from=source / "checkpoint.pt")
+    for name, tensor in saved["agent"]["q"].items():
+        assert torch.equal(captured["q"][name], tensor), name
+    assert [m.episode for m in metrics] == [1]
+    assert metrics[0].epsilon == 1.0  # this run's exploration, not the source's decayed one
+    # A mismatched source is a clear error and nothing is written.
+    with pytest.raises(CheckpointError, match="bogus.pt"):
+        train(make_trainer(), tmp_path / "none", init_from=tmp_path / "bogus.pt")
+    assert not (tmp_path / "none" / "checkpoint.pt").exists()
+
+
+def test_stop_request_drops_only_the_unfinished_episode(make_trainer, tmp_path):
+    trainer = make_trainer()
+    original = trainer.env.step
+    calls = {"n": 0}
+
+    def step(action):
+        calls["n"] += 1
+        if calls["n"] == 150:
+            trainer.stop_requested = True
+        return original(action)
+
+    trainer.env.step = step
+    metrics = train(trainer, tmp_path)
+    assert 0 < len(metrics) < 6
+    saved = load_checkpoint(tmp_path / "checkpoint.pt")
+    assert len(saved["metrics"]) == len(metrics) == len(rows(tmp_path / "metrics.csv"))
+
+
+def test_interrupted_write_keeps_the_previous_checkpoint(make_trainer, tmp_path, monkeypatch):
+    trainer = make_trainer(run={"episodes": 3})
+    train(trainer, tmp_path)
+    good = load_checkpoint(tmp_path / "checkpoint.pt")
+
+    def dying_save(obj, f):
+        f.write(b"PK\x03\x04 half a checkpoint")
+        raise KeyboardInterrupt  # killed mid-write
+
+    monkeypatch.setattr(ckpt_module.torch, "save", dying_save)
+    with pytest.raises(KeyboardInterrupt):
+        ckpt_module.save_checkpoint({"x": 1}, tmp_path / "checkpoint.pt")
+    assert len(load_checkpoint(tmp_path / "checkpoint.pt")["metrics"]) == len(good["metrics"])
+    assert not list(tmp_path.glob(".checkpoint.pt.*"))
+
+    def full_disk(obj, f):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(ckpt_module.torch, "save", full_disk)
+    with pytest.raises(CheckpointError, match="No space left on device; previous one kept"):
+        ckpt_module.save_checkpoint({"x": 1}, tmp_path / "checkpoint.pt")
+    assert load_checkpoint(tmp_path / "checkpoint.pt")["format"] == ckpt_module.FORMAT
+
+
+def test_kill_9_during_saves_leaves_a_loadable_checkpoint(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = tmp_path / "checkpoint.pt"
+    writer = (
+        "import sys, torch\n"
+        "from tb_dql_agent.checkpoint import save_checkpoint\n"
+        "i = 0\n"
+        "while True:\n"
+        "    save_checkpoint({'i': i, 'blob': torch.full((4_000_000,), float(i))}, sys.argv[1])\n"
+        "    print(i, flush=True)\n"
+        "    i += 1\n"
+    )
+    for delay in (0.0, 0.013, 0.029, 0.047, 0.071):
+        proc = subprocess.Popen([sys.executable, "-c", writer, str(path)], stdout=subprocess.PIPE, text=True)
+        proc.stdout.readline()  # one checkpoint is complete; the next saves are in progress
+        time.sleep(delay)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        state = load_checkpoint(path)  # the checksum passes: a whole checkpoint, never a mix
+        assert torch.equal(state["blob"], torch.full((4_000_000,), float(state["i"])))
+    ckpt_module.save_checkpoint({"i": -1}, path)
+    assert not list(tmp_path.glob(".checkpoint.pt.*")), "killed writers' temporary files were not cleared"
+
+
+def test_corrupt_and_mismatched_checkpoints(make_trainer, tmp_path):
+    path = tmp_path / "checkpoint.pt"
+    train(make_trainer(run={"episodes": 2}), tmp_path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(CheckpointError, match="not a readable checkpoint"):
+        load_checkpoint(path)
+    torch.save({"weights": torch.zeros(2)}, path)
+    with pytest.raises(CheckpointError, match="expected checkpoint format"):
+        load_checkpoint(path)
+    train(make_trainer(run={"episodes": 2}), tmp_path / "b")
+    other = make_trainer(learner={"hidden": 32})
+    with pytest.raises(CheckpointError, match=r"different learner settings: \['hidden'\]"):
+        other.load_state_dict(load_checkpoint(tmp_path / "b" / "checkpoint.pt"), "b", resume=True)
+
+
+def test_evaluation_cli_is_greedy_and_does_not_learn(make_trainer, tmp_path, capsys):
+    train(make_trainer(run={"episodes": 2}), tmp_path / "run")
+    code = train_main(
+        [
+            "--out",
+            str(tmp_path / "eval"),
+            "--evaluate",
+            str(tmp_path / "run" / "checkpoint.pt"),
+            "--episodes",
+            "2",
+            "--quiet",
+            "--seed",
+            "1",
+        ]
+    )
+    assert code == 0
+    evals = rows(tmp_path / "eval" / "eval.csv")
+    assert len(evals) == 2 and {r["epsilon"] for r in evals} == {"0.0"} and {r["decision"] for r in evals} == {"eval"}
+
+
+@pytest.mark.parametrize(
+    "overrides,message",
+    [
+        ({"exploration": {"method": "greedy"}}, r"exploration.method': expected one of"),
+        ({"learner": {"batchsize": 3}}, r"unknown field\(s\) \['learner.batchsize'\]"),
+        ({"learner": {"batch_size": 64, "replay_capacity": 10}}, "exceeds learner.replay_capacity"),
+        ({"exploration": {"epsilon_start": 1.5}}, r"exploration.epsilon_start': expected in \[0, 1\]"),
+        ({"learner": {"gamma": "high"}}, r"learner.gamma': expected a finite number"),
+    ],
+)
+def test_bad_config_is_one_clear_error(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config(default_config_path(), overrides)
+
+
+def test_cli_reports_bad_config(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("learner: {optimiser: sgd}\n")
+    assert train_main(["--config", str(bad), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "learner.optimiser" in capsys.readouterr().err
+
+
+def test_small_config_helper_matches_file():
+    assert small_config().learner.batch_size == 64
+
+
+@pytest.mark.parametrize("mode,expected", [("executed", 4), ("dqn", 2), ("skip", None)])
+def test_assisted_steps_in_replay(make_trainer, mode, expected):
+    trainer = make_trainer(learner={"assisted_replay": mode})
+    # The DWA turned right at 1.2 rad/s where the DQN chose straight: nearest action is -1.5 rad/s (index 4).
+    assert trainer._assisted_action(2, (0.1, -1.2)) == expected
+
+
+def test_takeovers_count_runs_of_assisted_steps(make_trainer):
+    trainer = make_trainer(run={"episodes": 1})
+    original, calls = trainer.env.step, {"n": 0}
+
+    def step(action):
+        calls["n"] += 1
+        result = original(action)
+        if calls["n"] in (3, 4, 5, 8):  # two takeovers: steps 3-5 and step 8
+            return dataclasses.replace(result, assisted=True, executed=(0.1, 0.5))
+        return result
+
+    trainer.env.step = step
+    m = trainer.run_episode()
+    assert m.steps >= 8
+    assert (m.assisted_steps, m.takeovers) == (4, 2)
+
+
+def _limit_file_size(limit: int):
+    def apply() -> None:  # in the child: writes past `limit` bytes fail with EFBIG, as a full disk fails them
+        import resource
+        import signal
+
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+def test_a_refused_checkpoint_write_is_one_error_and_keeps_the_previous_one(tmp_path):
+    import subprocess
+    import sys
+
+    import yaml
+
+    config = tmp_path / "small.yaml"
+    config.write_text(yaml.safe_dump({"learner": {"replay_capacity": 5000}, "task": {"max_steps": 20}}))
+    out = tmp_path / "run"
+    args = [sys.executable, "-m", "tb_bringup.train", "--config", str(config), "--out", str(out), "--quiet"]
+    assert subprocess.run([*args, "--episodes", "1"], capture_output=True).returncode == 0
+    before = (out / "checkpoint.pt").read_bytes()
+    # The checkpoint is ~300 kB: with files capped at 64 kB its write fails, the metrics CSV's do not.
+    run = subprocess.run(
+        [*args, "--episodes", "2", "--resume"], capture_output=True, text=True, preexec_fn=_limit_file_size(65536)
+    )
+    assert run.returncode == 2
+    err = run.stderr.strip().splitlines()
+    assert len(err) == 1 and "could not write checkpoint" in err[0] and "previous one kept" in err[0], run.stderr
+    assert (out / "checkpoint.pt").read_bytes() == before
+    assert "File too large" in err[0]  # the system's reason, not the serializer's
+    assert len(load_checkpoint(out / "checkpoint.pt")["metrics"]) == 1
+    assert not list(out.glob(".checkpoint.pt.*.tmp")), "a partial temporary file was left behind"
+
+
+def test_a_refused_metrics_write_is_one_error_and_leaves_no_half_row(tmp_path):
+    import subprocess
+    import sys
+
+    import yaml
+
+    config = tmp_path / "small.yaml"
+    config.write_text(yaml.safe_dump({"learner": {"replay_capacity": 5000}, "task": {"max_steps": 20}}))
+    out = tmp_path / "run"
+    args = [sys.executable, "-m", "tb_bringup.train", "--config", str(config), "--out", str(out), "--quiet"]
+    assert subprocess.run([*args, "--episodes", "1"], capture_output=True).returncode == 0
+    csv_before, ckpt_before = (out / "metrics.csv").read_bytes(), (out / "checkpoint.pt").read_bytes()
+    # room for the rewrite of the CSV at resume, not for the next episode's row (a full disk, as EFBIG)
+    limited = _limit_file_size(len(csv_before) + 40)
+    run = subprocess.run([*args, "--episodes", "3", "--resume"], capture_output=True, text=True, preexec_fn=limited)
+    assert run.returncode == 2
+    err = run.stderr.strip().splitlines()
+    assert len(err) == 1 and "metrics.csv: could not append episode 2: File too large" in err[0], run.stderr
+    assert (out / "metrics.csv").read_bytes() == csv_before, "half a row left in the metrics"
+    assert (out / "checkpoint.pt").read_bytes() == ckpt_before
+    assert subprocess.run([*args, "--episodes", "3", "--resume"], capture_output=True).returncode == 0
+    assert [int(r["episode"]) for r in rows(out / "metrics.csv")] == [1, 2, 3]
+
+
+class FlakyEnv:
+    """The in-process robot with its world restarting under chosen steps (as a simulator respawn does)."""
+
+    def __init__(self, env, interrupt_at_steps):
+        self.env, self.beam_angles = env, env.beam_angles
+        self.interrupt_at, self.steps = set(interrupt_at_steps), 0
+
+    def reset(self):
+        return self.env.reset()
+
+    def step(self, action):
+        self.steps += 1
+        if self.steps in self.interrupt_at:
+            raise EpisodeInterruptedError("/scan went back in time")
+        return self.env.step(action)
+
+    def set_goal(self, goal):
+        self.env.set_goal(goal)
+
+    def state_dict(self):
+        return self.env.state_dict()
+
+    def load_state_dict(self, state):
+        self.env.load_state_dict(state)
+
+
+def test_an_interrupted_episode_is_played_again_under_its_number(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 4})
+    trainer.env = FlakyEnv(trainer.env, {70, 75})  # twice inside episode 2
+    notes = []
+    trainer.on_interrupt = notes.append
+    metrics = train(trainer, tmp_path)
+    assert [m.episode for m in metrics] == [1, 2, 3, 4]
+    assert [int(r["episode"]) for r in rows(tmp_path / "metrics.csv")] == [1, 2, 3, 4]
+    assert trainer.interrupted_episodes == 2
+    assert len(notes) == 2 and all("episode 2 interrupted" in n for n in notes)
+    # the played steps of the interrupted attempts are not counted in any episode
+    assert metrics[-1].env_steps == sum(m.steps for m in metrics)
+
+
+def test_training_gives_up_after_max_interruptions_in_a_row(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 2, "max_interruptions": 3})
+    trainer.env = FlakyEnv(trainer.env, range(1, 10_000))
+    with pytest.raises(RuntimeError, match="4 attempts at episode 1 interrupted"):
+        train(trainer, tmp_path)
+    assert rows(tmp_path / "metrics.csv") == []

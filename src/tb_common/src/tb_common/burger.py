@@ -1,0 +1,9 @@
+"""The TurtleBot3 Burger's constants, from ROBOTIS's URDF (turtlebot3_burger.urdf.xacro), the OpenCR firmware
+(turtlebot3_core: BURGER_MAX_LIN_VEL, BURGER_MAX_ANG_VEL) and the e-Manual's specifications."""
+
+RADIUS = 0.105  # m: the disc around base_footprint that holds the body (the costmap's robot_radius)
+MAX_LINEAR = 0.22  # m/s
+MAX_ANGULAR = 2.84  # rad/s
+# base_footprint -> base_link, and base_link -> base_scan (the LDS mount)
+BASE_LINK_Z = 0.010
+SCAN_X, SCAN_Y, SCAN_Z = -0.032, 0.0, 0.172
