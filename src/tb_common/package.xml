@@ -17,4 +17,5 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
+  <test_depend>python3-pytest</test_depend>
 </package>

@@ -81,7 +81,7 @@ def load(cls: type[T], path: str | Path, overrides: dict | None = None) -> T:
 def _from_dict(cls: type[T], data: dict | None, source: str, prefix: str) -> T:
     data = {} if data is None else data
     if not isinstance(data, dict):
-        raise ConfigError(f"{source}: field '{prefix or cls.__name__}': expected a mapping, got {data!r}")
+        raise ConfigError(f"{source}: field '{prefix.rstrip('.') or cls.__name__}': expected a mapping, got {data!r}")
     names = {f.name: f for f in dataclasses.fields(cls)}
     unknown = set(data) - set(names)
     if unknown:
