@@ -40,3 +40,15 @@ def test_demo_tours_the_maze_and_writes_the_png(tmp_path):
     )
     assert "tour complete" in proc.stdout, proc.stdout[-3000:] + proc.stderr[-3000:]
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_setup_refuses_another_platform_in_one_line(tmp_path):
+    os_release = tmp_path / "os-release"
+    os_release.write_text('PRETTY_NAME="Ubuntu 20.04.6 LTS"\nID=ubuntu\nVERSION_ID="20.04"\n')
+    env = {k: v for k, v in os.environ.items() if k != "TB_ANY_PLATFORM"}
+    env["TB_OS_RELEASE"] = str(os_release)
+    proc = subprocess.run(["bash", str(ROOT / "tools/setup.sh")], capture_output=True, text=True, env=env, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Debian 12" in lines[0] and "ubuntu 20.04" in lines[0], proc.stderr
