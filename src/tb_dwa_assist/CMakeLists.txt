@@ -17,6 +17,8 @@ catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/window.cpp src/critics.cpp
   src/dwa.cpp src/astar.cpp src/stuck.cpp)
 target_include_directories(tb_dwa_core PUBLIC include)
+# The core is ours alone, so every warning is an error there (ROS headers in the node are not held to it).
+target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 add_executable(dwa_arbiter src/dwa_arbiter_node.cpp)
 target_include_directories(dwa_arbiter PRIVATE ${catkin_INCLUDE_DIRS})
