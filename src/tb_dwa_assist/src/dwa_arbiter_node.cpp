@@ -22,81 +22,80 @@
 #include <mutex>
 #include <optional>
 
-#include "tb_dwa_assist/astar.hpp"
-#include "tb_dwa_assist/dwa.hpp"
-#include "tb_dwa_assist/stuck.hpp"
+#include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/params.hpp"
 
 namespace tb = tb_dwa_assist;
 
 namespace {
 
-tb::Limits readLimits(ros::NodeHandle& nh, const std::string& ns, tb::Limits d) {
-  nh.param(ns + "/min_v", d.min_v, d.min_v);
-  nh.param(ns + "/max_v", d.max_v, d.max_v);
-  nh.param(ns + "/max_w", d.max_w, d.max_w);
-  nh.param(ns + "/acc_v", d.acc_v, d.acc_v);
-  nh.param(ns + "/acc_w", d.acc_w, d.acc_w);
-  return d;
+// The node's private parameters (nested mappings as "planner/max_v") into the one params struct; an unknown key
+// or a bad value throws std::invalid_argument naming it.
+void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, tb::ArbiterParams& p) {
+  for (auto it = value.begin(); it != value.end(); ++it) {
+    const std::string key = prefix + it->first;
+    XmlRpc::XmlRpcValue v = it->second;
+    switch (v.getType()) {
+      case XmlRpc::XmlRpcValue::TypeStruct:
+        readParams(v, key + "/", p);
+        break;
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        tb::setParam(p, key, bool(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeInt:
+        tb::setParam(p, key, int(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeDouble:
+        tb::setParam(p, key, double(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeString:
+        tb::setParam(p, key, std::string(v));
+        break;
+      default:
+        throw std::invalid_argument("parameter '" + key + "': expected a number, a boolean or a string, got " +
+                                    v.toXml());
+    }
+  }
 }
 
 bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
+
+// The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
+std::string outcomeConstant(tb::DriveHomeOutcome o) {
+  using R = tb_msgs::DriveHomeResult;
+  switch (o) {
+    case tb::DriveHomeOutcome::kReached:
+      return R::REACHED;
+    case tb::DriveHomeOutcome::kPreempted:
+      return R::PREEMPTED;
+    case tb::DriveHomeOutcome::kTimeJump:
+      return R::TIME_JUMP;
+    case tb::DriveHomeOutcome::kNoSensors:
+      return R::NO_SENSORS;
+    case tb::DriveHomeOutcome::kTimeout:
+      return R::TIMEOUT;
+    case tb::DriveHomeOutcome::kNoPath:
+      return R::NO_PATH;
+    case tb::DriveHomeOutcome::kContinue:
+      break;
+  }
+  return "";
+}
+
+tb::ArbiterParams loadParams(const ros::NodeHandle& pnh) {
+  tb::ArbiterParams p;
+  XmlRpc::XmlRpcValue all;
+  if (pnh.getParam("", all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) readParams(all, "", p);
+  tb::validate(p);
+  return p;
+}
 
 }  // namespace
 
 class Arbiter {
  public:
-  Arbiter(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), tf_listener_(tf_buffer_) {
-    tb::DwaConfig c;
-    c.planner = readLimits(pnh, "planner", c.planner);
-    c.robot = readLimits(pnh, "robot", c.robot);
-    pnh.param("period", c.period, c.period);
-    pnh.param("horizon", c.horizon, c.horizon);
-    pnh.param("dt", c.dt, c.dt);
-    pnh.param("v_samples", c.v_samples, c.v_samples);
-    pnh.param("w_samples", c.w_samples, c.w_samples);
-    pnh.param("c1", c.c1, c.c1);
-    pnh.param("c2", c.c2, c.c2);
-    pnh.param("c3", c.c3, c.c3);
-    pnh.param("c4", c.c4, c.c4);
-    pnh.param("robot_radius", c.footprint.radius, c.footprint.radius);
-    // The DQN ends an episode when a scan range drops below its collision distance, measured from the LiDAR 3.2 cm
-    // behind the centre: keep that disc clear too, not just the body.
-    pnh.param("sensor_x", c.footprint.sensor_x, -0.032);
-    pnh.param("sensor_clearance", c.footprint.sensor_radius, 0.135);
-    sensor_x_ = c.footprint.sensor_x;
-    pnh.param("clearance_cap", c.clearance_cap, c.clearance_cap);
-    planner_.emplace(c);
-    pnh.param("takeover_distance", takeover_, 0.17);
-    pnh.param("sensor_timeout", sensor_timeout_, 0.5);
-    pnh.param("wall_timeout", wall_timeout_, 1.0);
-    pnh.param("lookahead", lookahead_, 0.4);
-    pnh.param("inflation", inflation_, c.footprint.radius + 0.035);
-    pnh.param("local_radius", local_radius_, 0.8);
-    pnh.param("local_resolution", local_resolution_, 0.01);
-    pnh.param("occupied_threshold", occupied_threshold_, 65);
-    std::string unknown;
-    pnh.param<std::string>("unknown_cells", unknown, "free");
-    if (unknown != "free" && unknown != "occupied") {
-      ROS_WARN("~unknown_cells: expected 'free' or 'occupied', got '%s'; using 'free'", unknown.c_str());
-      unknown = "free";
-    }
-    unknown_ = unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied;
-    pnh.param<std::string>("map_frame", map_frame_, "map");
-    pnh.param<std::string>("base_frame", base_frame_, "base_footprint");
-    pnh.param<std::string>("odom_frame", odom_frame_, "odom");
-    pnh.param("home_tolerance", home_tolerance_, 0.1);
-    pnh.param("home_timeout", home_timeout_, 120.0);
-    pnh.param("stuck_time", stuck_time_, 3.0);
-    pnh.param("recovery_turn", recovery_turn_, 1.0);
-    pnh.param("sync_to_clock", sync_to_clock_, true);
-    pnh.param("recovery_time", recovery_time_, 1.0);
-    pnh.param("path_clearance", path_clearance_, 0.35);
-    pnh.param("backup_speed", backup_speed_, 0.05);
-    pnh.param("rotate_threshold", rotate_threshold_, 1.0);
-    pnh.param("backup_check", backup_check_, 0.4);
-    pnh.param("no_sensor_abort", no_sensor_abort_, 10.0);
-    stuck_ = tb::StuckDetector(stuck_time_, 0.05);
-
+  Arbiter(ros::NodeHandle& nh, const tb::ArbiterParams& params)
+      : nh_(nh), p_(params), tf_listener_(tf_buffer_), takeover_(params.takeover_distance), assist_(params) {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
     candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
@@ -123,14 +122,9 @@ class Arbiter {
         throw std::invalid_argument("map: rotated origins are not supported");
       tb::Grid grid =
           tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height), m->info.resolution,
-                                  {o.position.x, o.position.y}, m->data, occupied_threshold_, unknown_);
-      tb::Grid inflated = grid.inflated(inflation_);
-      std::vector<float> clearance = grid.distanceField();
+                                  {o.position.x, o.position.y}, m->data, p_.occupied_threshold, p_.unknown_cells);
       std::lock_guard<std::mutex> lock(mutex_);
-      map_ = std::move(grid);
-      inflated_ = std::move(inflated);
-      clearance_ = std::move(clearance);
-      path_.reset();
+      assist_.setMap(std::move(grid));
       ROS_INFO("dwa_arbiter: map %ux%u at %.3f m", m->info.width, m->info.height, m->info.resolution);
     } catch (const std::invalid_argument& e) {
       ROS_ERROR("dwa_arbiter: /map rejected: %s (keeping the previous map)", e.what());
@@ -159,11 +153,8 @@ class Arbiter {
                  (scan_->header.stamp - s->header.stamp).toSec());
         used_scan_ = ros::Time();
         if (odom_ && odom_->header.stamp > s->header.stamp) odom_.reset();  // from the old clock
-        stuck_.reset();
-        recovery_until_ = 0.0;
-        rotate_sign_ = 0.0;
-        path_.reset();
-        dwa_in_charge_ = false;
+        assist_.reset();
+        takeover_.reset();
         time_jumped_ = true;
       }
       scan_ = s;
@@ -189,7 +180,7 @@ class Arbiter {
 
   void noteMapToOdom(const tf2_msgs::TFMessage& m, bool is_static) {
     for (const auto& t : m.transforms) {
-      if (t.child_frame_id != odom_frame_ || t.header.frame_id != map_frame_) continue;
+      if (t.child_frame_id != p_.odom_frame || t.header.frame_id != p_.map_frame) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       map_odom_static_ = map_odom_static_ || is_static;
       map_odom_wall_ = ros::WallTime::now();
@@ -209,26 +200,26 @@ class Arbiter {
     try {
       // Wall-time polling: in lockstep sim time stands still, so tf's own timeout would never expire.
       geometry_msgs::PoseStamped at_latest = *g;
-      for (int i = 0; i < 20 && !tf_buffer_.canTransform(map_frame_, g->header.frame_id, g->header.stamp); ++i) {
+      for (int i = 0; i < 20 && !tf_buffer_.canTransform(p_.map_frame, g->header.frame_id, g->header.stamp); ++i) {
         ros::WallDuration(0.005).sleep();
       }
-      if (!tf_buffer_.canTransform(map_frame_, g->header.frame_id, g->header.stamp))
+      if (!tf_buffer_.canTransform(p_.map_frame, g->header.frame_id, g->header.stamp))
         at_latest.header.stamp = ros::Time(0);
-      in_map = tf_buffer_.transform(at_latest, map_frame_);
+      in_map = tf_buffer_.transform(at_latest, p_.map_frame);
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /goal in '%s' not usable in '%s': %s", g->header.frame_id.c_str(),
-                        map_frame_.c_str(), e.what());
+                        p_.map_frame.c_str(), e.what());
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     goal_ = tb::Point{in_map.pose.position.x, in_map.pose.position.y};
-    path_.reset();
+    assist_.resetPath();
   }
 
   void onDqn(const geometry_msgs::Twist& dqn) {
     if (driving_home_) return;  // the DQN is not in charge while driving home
     bool answered = true;
-    if (sync_to_clock_) {
+    if (p_.sync_to_clock) {
       // Lockstep: each command answers one new scan. Decide on that scan (and the odometry of the same instant),
       // never on the one the previous decision used: topics arrive on separate connections, in any order. None
       // within the wait means the simulator is not stepping (its /clock stops with it, so sim-time ages cannot say).
@@ -246,7 +237,7 @@ class Arbiter {
     if (driving_home_) return;  // drive-home started while this command waited
     if (scan_) used_scan_ = scan_->header.stamp;
     state.header.stamp = used_scan_;  // the scan this decision answers: the agent pairs them by stamp
-    const double closest = closestObstacle();
+    const double closest = tb::closestReturn(scanView());
     state.closest_obstacle = closest;
     if (!finite(dqn)) {
       state.controller = "stop";
@@ -256,19 +247,14 @@ class Arbiter {
       state.controller = "stop";
       state.reason = answered ? why : "no new /scan and /odom within 0.5 s (wall) of the command";
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
-    } else if (closest <= takeover_ + 1e-6) {  // the scan is float32: 0.17 must count as 0.17
-      if (!dwa_in_charge_) {
-        ++takeovers_;
-        stuck_.reset();  // progress is judged from the takeover on
-        recovery_until_ = 0.0;
-      }
-      dwa_in_charge_ = true;
-      state.controller = "dwa";
-      state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(takeover_);
-      out = dwaCommand(*pose, goal_ ? *goal_ : aheadOf(*pose), &state.controller, goal_.has_value());
+    } else if (const tb::Takeover::Decision d = takeover_.update(closest); d.dwa) {
+      if (d.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
+      state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(p_.takeover_distance);
+      const tb::AssistCommand c = assist(*pose, goal_ ? *goal_ : aheadOf(*pose), goal_.has_value(), false);
+      state.controller = c.mode == tb::AssistMode::kPlan ? "dwa" : tb::modeName(c.mode);
+      out = twist(c.cmd);
       ++dwa_steps_;
     } else {
-      dwa_in_charge_ = false;
       state.controller = "dqn";
       out = dqn;
       ++dqn_steps_;
@@ -278,35 +264,61 @@ class Arbiter {
 
   // --- helpers: called with mutex_ held, except scanStamp() and robotPose(), which must be called without it
   // --------------------------------------------------------------------------------------
-  double closestObstacle() const {
-    if (!scan_) return 1e9;
-    double best = scan_->range_max;
-    for (float r : scan_->ranges) {
-      if (std::isfinite(r) && r >= scan_->range_min && r <= scan_->range_max) best = std::min(best, double(r));
-    }
-    return best;
+  tb::ScanView scanView() const {
+    tb::ScanView v;
+    if (!scan_) return v;
+    v.ranges = scan_->ranges.data();
+    v.count = scan_->ranges.size();
+    v.angle_min = scan_->angle_min;
+    v.angle_increment = scan_->angle_increment;
+    v.range_min = scan_->range_min;
+    v.range_max = scan_->range_max;
+    return v;
+  }
+
+  static geometry_msgs::Twist twist(const tb::Velocity& v) {
+    geometry_msgs::Twist t;
+    t.linear.x = v.v;
+    t.angular.z = v.w;
+    return t;
+  }
+
+  tb::AssistCommand assist(const tb::Pose2D& pose, tb::Point target, bool has_goal, bool rotate_first) {
+    tb::AssistInput in;
+    in.pose = pose;
+    in.current = {odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
+    in.scan = scanView();
+    in.now = ros::Time::now().toSec();
+    in.target = target;
+    in.has_goal = has_goal;
+    in.rotate_first = rotate_first;
+    tb::AssistCommand c = assist_.command(in);
+    if (c.no_path)
+      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
+    if (c.plan) publishCandidates(pose, c.steered, *c.plan);
+    return c;
   }
 
   bool sensorsFresh(std::string* why) const {
     const ros::Time now = ros::Time::now();
-    if (!scan_ || (now - scan_->header.stamp).toSec() > sensor_timeout_) {
-      *why = "no /scan younger than " + std::to_string(sensor_timeout_) + " s";
+    if (!scan_ || (now - scan_->header.stamp).toSec() > p_.sensor_timeout) {
+      *why = "no /scan younger than " + std::to_string(p_.sensor_timeout) + " s";
       return false;
     }
-    if (!odom_ || (now - odom_->header.stamp).toSec() > sensor_timeout_) {
-      *why = "no /odom younger than " + std::to_string(sensor_timeout_) + " s";
+    if (!odom_ || (now - odom_->header.stamp).toSec() > p_.sensor_timeout) {
+      *why = "no /odom younger than " + std::to_string(p_.sensor_timeout) + " s";
       return false;
     }
     // With a simulator's clock, sim time stops when the simulator dies and every stamp stays "young": ask the wall
     // clock too. In lockstep nothing arrives between commands; there the wait for the answering scan decides.
     const ros::WallTime wall = ros::WallTime::now();
-    if (!sync_to_clock_ &&
-        ((wall - scan_wall_).toSec() > wall_timeout_ || (wall - odom_wall_).toSec() > wall_timeout_)) {
-      *why = "no /scan and /odom received for " + std::to_string(wall_timeout_) + " s (wall)";
+    if (!p_.sync_to_clock &&
+        ((wall - scan_wall_).toSec() > p_.wall_timeout || (wall - odom_wall_).toSec() > p_.wall_timeout)) {
+      *why = "no /scan and /odom received for " + std::to_string(p_.wall_timeout) + " s (wall)";
       return false;
     }
-    if (!map_odom_wall_.isZero() && !map_odom_static_ && (wall - map_odom_wall_).toSec() > wall_timeout_) {
-      *why = "no tf " + map_frame_ + " -> " + odom_frame_ + " for " + std::to_string(wall_timeout_) +
+    if (!map_odom_wall_.isZero() && !map_odom_static_ && (wall - map_odom_wall_).toSec() > p_.wall_timeout) {
+      *why = "no tf " + p_.map_frame + " -> " + p_.odom_frame + " for " + std::to_string(p_.wall_timeout) +
              " s (wall): is SLAM running?";
       return false;
     }
@@ -322,11 +334,11 @@ class Arbiter {
   // map -> odom. SLAM's correction only changes at its updates (GMapping holds it between them), so waiting for a
   // map -> odom dated after the scan would only add latency. Without an odom frame, map -> base itself.
   std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
-    const bool odom = tf_buffer_._frameExists(odom_frame_);
-    const std::optional<tb::Pose2D> base = freshPose(odom ? odom_frame_ : map_frame_, at, why);
+    const bool odom = tf_buffer_._frameExists(p_.odom_frame);
+    const std::optional<tb::Pose2D> base = freshPose(odom ? p_.odom_frame : p_.map_frame, at, why);
     if (!base || !odom) return base;
     try {
-      const auto c = tf_buffer_.lookupTransform(map_frame_, odom_frame_, ros::Time(0)).transform;
+      const auto c = tf_buffer_.lookupTransform(p_.map_frame, p_.odom_frame, ros::Time(0)).transform;
       const double cyaw = tf2::getYaw(c.rotation);
       return tb::Pose2D{c.translation.x + std::cos(cyaw) * base->x - std::sin(cyaw) * base->y,
                         c.translation.y + std::sin(cyaw) * base->x + std::cos(cyaw) * base->y,
@@ -341,13 +353,13 @@ class Arbiter {
   // tf's own timeouts would never expire), else the latest; nothing if that is older than sensor_timeout.
   std::optional<tb::Pose2D> freshPose(const std::string& frame, ros::Time at, std::string* why) {
     try {
-      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(frame, base_frame_, at); ++i) {
+      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(frame, p_.base_frame, at); ++i) {
         ros::WallDuration(0.005).sleep();
       }
-      if (!at.isZero() && !tf_buffer_.canTransform(frame, base_frame_, at)) at = ros::Time(0);
-      const auto t = tf_buffer_.lookupTransform(frame, base_frame_, at);
-      if ((ros::Time::now() - t.header.stamp).toSec() > sensor_timeout_ && !t.header.stamp.isZero()) {
-        *why = "tf " + frame + " -> " + base_frame_ + " older than " + std::to_string(sensor_timeout_) + " s";
+      if (!at.isZero() && !tf_buffer_.canTransform(frame, p_.base_frame, at)) at = ros::Time(0);
+      const auto t = tf_buffer_.lookupTransform(frame, p_.base_frame, at);
+      if ((ros::Time::now() - t.header.stamp).toSec() > p_.sensor_timeout && !t.header.stamp.isZero()) {
+        *why = "tf " + frame + " -> " + p_.base_frame + " older than " + std::to_string(p_.sensor_timeout) + " s";
         return std::nullopt;
       }
       return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
@@ -359,122 +371,24 @@ class Arbiter {
 
   tb::Point aheadOf(const tb::Pose2D& p) const { return {p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)}; }
 
-  std::vector<tb::Point> scanPoints(const tb::Pose2D& pose) const {
-    std::vector<tb::Point> pts;
-    if (!scan_) return pts;
-    // Ranges are measured from the LiDAR, sensor_x ahead of base_footprint (-3.2 cm on the Burger).
-    const double sx = pose.x + sensor_x_ * std::cos(pose.yaw), sy = pose.y + sensor_x_ * std::sin(pose.yaw);
-    for (size_t i = 0; i < scan_->ranges.size(); ++i) {
-      const double r = scan_->ranges[i];
-      if (!std::isfinite(r) || r < scan_->range_min || r > scan_->range_max) continue;
-      const double a = pose.yaw + scan_->angle_min + i * scan_->angle_increment;
-      pts.push_back({sx + r * std::cos(a), sy + r * std::sin(a)});
-    }
-    return pts;
-  }
-
-  // has_goal: the target is a real goal (plan a path to it, judge progress on it); else a point ahead of the robot.
-  // rotate_first (driving home): facing away from the path, turn in place toward it before the DWA drives, as a
-  // rotation shim does; the DWA alone creeps along walls when the path starts behind the robot.
-  geometry_msgs::Twist dwaCommand(const tb::Pose2D& pose, tb::Point target, std::string* controller,
-                                  bool has_goal = true, bool rotate_first = false) {
-    const tb::Point final_target = target;
-    const double t_now = ros::Time::now().toSec();
-    tb::ObstacleField field({pose.x, pose.y}, local_radius_, local_resolution_);
-    field.addMap(map_);
-    field.addPoints(scanPoints(pose));
-    field.build();
-    if (const auto back = tb::backUpCommand(pose, field, planner_->config().footprint, backup_speed_, backup_check_,
-                                            planner_->config().dt)) {
-      *controller = "recovery";  // backing out of the clearance: no forward arc can leave it
-      geometry_msgs::Twist out;
-      out.linear.x = back->v;
-      return out;
-    }
-    if (t_now < recovery_until_) {  // keep turning toward free space for a while once stuck
-      *controller = "recovery";
-      return safeTurn(pose, field, recovery_w_);
-    }
-    if (!map_.empty() && has_goal) {
-      if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
-        path_ = tb::planPath(inflated_, {pose.x, pose.y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0});
-        path_goal_ = target;
-        if (!path_)
-          ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
-      }
-      if (path_) target = tb::lookaheadPoint(*path_, {pose.x, pose.y}, lookahead_, &inflated_, inflation_ + 0.03);
-    }
-    if (rotate_first && rotate_threshold_ > 0.0) {
-      const double error = tb::wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
-      if (std::abs(error) > rotate_threshold_) {
-        // Keep the direction once turning: near a wall the short way can be blocked (the off-centre LiDAR swings
-        // toward it), and re-choosing the short way every period would swing back and forth forever.
-        const double sign = rotate_sign_ != 0.0 ? rotate_sign_ : (error > 0.0 ? 1.0 : -1.0);
-        const geometry_msgs::Twist turn = safeTurn(pose, field, sign * recovery_turn_);
-        if (turn.angular.z != 0.0) {
-          rotate_sign_ = turn.angular.z > 0.0 ? 1.0 : -1.0;
-          *controller = "rotate";
-          return turn;
-        }
-      }
-    }
-    rotate_sign_ = 0.0;
-    const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
-    const tb::DwaResult r = planner_->plan(pose, current, target, field);
-    publishCandidates(pose, target, r);
-    geometry_msgs::Twist out;
-    // Progress is judged on the final target: the look-ahead point moves with the robot.
-    const bool stuck = has_goal && stuck_.update(t_now, std::hypot(final_target.x - pose.x, final_target.y - pose.y));
-    if (!r.found || stuck) {
-      const auto& s = *scan_;
-      std::vector<double> ranges(s.ranges.begin(), s.ranges.end());
-      const tb::Velocity rec =
-          tb::recoveryCommand(ranges.data(), int(ranges.size()), s.angle_min, s.angle_increment, recovery_turn_);
-      *controller = "recovery";
-      if (stuck) {
-        stuck_.reset();
-        recovery_until_ = t_now + recovery_time_;
-        recovery_w_ = rec.w;
-      }
-      return safeTurn(pose, field, rec.w);
-    }
-    out.linear.x = r.cmd.v;
-    out.angular.z = r.cmd.w;
-    return out;
-  }
-
-  // Turning in place swings the off-centre LiDAR: turn the preferred way if that keeps the footprint clear over one
-  // period, else the other way, else stay still.
-  geometry_msgs::Twist safeTurn(const tb::Pose2D& pose, const tb::ObstacleField& field, double w) const {
-    geometry_msgs::Twist out;
-    const tb::Footprint& fp = planner_->config().footprint;
-    const double now_gap = tb::gapAt(pose, field, fp);
-    for (double sign : {1.0, -1.0}) {
-      const double turn = sign * w;
-      const tb::Pose2D next{pose.x, pose.y, pose.yaw + turn * planner_->config().period};
-      const double gap = tb::gapAt(next, field, fp);
-      if (gap > 0.0 || gap >= now_gap) {
-        out.angular.z = turn;
-        return out;
-      }
-    }
-    return out;
-  }
-
-  // For views (live_view, bags): every scored arc, so where the DWA looked and what it chose can be drawn.
+  // For views (live_view, bags): every scored arc with its terms, as Nav2's DWB publishes critic scores.
   void publishCandidates(const tb::Pose2D& pose, const tb::Point& target, const tb::DwaResult& r) {
     if (candidates_pub_.getNumSubscribers() == 0) return;
     tb_msgs::DwaCandidates msg;
     msg.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
-    msg.header.frame_id = map_frame_;
+    msg.header.frame_id = p_.map_frame;
     msg.start.x = pose.x;
     msg.start.y = pose.y;
     msg.start.theta = pose.yaw;
-    msg.horizon = planner_->config().horizon;
+    msg.horizon = static_cast<float>(assist_.planner().config().horizon);
     for (const auto& c : r.candidates) {
-      msg.v.push_back(c.vel.v);
-      msg.w.push_back(c.vel.w);
+      msg.v.push_back(static_cast<float>(c.vel.v));
+      msg.w.push_back(static_cast<float>(c.vel.w));
       msg.admissible.push_back(c.admissible);
+      msg.heading.push_back(static_cast<float>(c.heading));
+      msg.clearance.push_back(static_cast<float>(c.clearance));
+      msg.velocity.push_back(static_cast<float>(c.velocity));
+      msg.score.push_back(static_cast<float>(c.score));
     }
     msg.best = r.found ? r.best : -1;
     msg.target.x = target.x;
@@ -485,7 +399,7 @@ class Arbiter {
   void publish(const geometry_msgs::Twist& out, tb_msgs::ArbiterState& state) {
     if (state.header.stamp.isZero()) state.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
     state.cmd = out;
-    state.takeovers = takeovers_;
+    state.takeovers = takeover_.takeovers();
     state.dwa_steps = dwa_steps_;
     state.dqn_steps = dqn_steps_;
     cmd_pub_.publish(out);
@@ -496,8 +410,11 @@ class Arbiter {
   void driveHome(const tb_msgs::DriveHomeGoalConstPtr& goal) {
     tb_msgs::DriveHomeResult result;
     const tb::Point target{goal->target.x, goal->target.y};
-    const double tolerance = goal->tolerance > 0 ? goal->tolerance : home_tolerance_;
-    const double timeout = goal->timeout > 0 ? goal->timeout : home_timeout_;
+    tb::DriveHomeLimits limits;
+    limits.tolerance = goal->tolerance > 0 ? goal->tolerance : p_.home_tolerance;
+    limits.timeout = goal->timeout > 0 ? goal->timeout : p_.home_timeout;
+    limits.no_sensor_abort = p_.no_sensor_abort;
+    limits.wall_limit = std::max(30.0, limits.timeout * 5);
     const ros::Time start = ros::Time::now();
     driving_home_ = true;
     struct Done {
@@ -506,10 +423,7 @@ class Arbiter {
     } done{driving_home_};
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      path_.reset();
-      stuck_.reset();
-      recovery_until_ = 0.0;
-      rotate_sign_ = 0.0;
+      assist_.reset();
       time_jumped_ = false;
     }
     bool answered = true;  // lockstep: the last command was answered by a scan (the simulator is stepping)
@@ -525,10 +439,9 @@ class Arbiter {
       publish(geometry_msgs::Twist(), state);
       answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
         return scan_ && scan_->header.stamp > before;
-      }) || !sync_to_clock_;
+      }) || !p_.sync_to_clock;
     }
     ros::Time last_scan;
-    const ros::WallDuration wall_limit(std::max(30.0, timeout * 5));
     const ros::WallTime wall_start = ros::WallTime::now();
     ros::WallTime fresh_at = wall_start;  // when the sensors were last usable
     while (ros::ok()) {
@@ -538,57 +451,48 @@ class Arbiter {
       if (scan_) used_scan_ = scan_->header.stamp;
       tb_msgs::ArbiterState state;
       state.controller = "drive_home";
-      state.closest_obstacle = closestObstacle();
+      state.closest_obstacle = tb::closestReturn(scanView());
       geometry_msgs::Twist out;
       if (!answered) why = "no new /scan within 0.5 s (wall) of the last command";
-      const bool fresh = answered && sensorsFresh(&why) && pose;
-      if (fresh) fresh_at = ros::WallTime::now();
-      const double remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
-      result.distance = remaining;
-      std::string outcome;
-      if (action_->isPreemptRequested())
-        outcome = "preempted";
-      else if (time_jumped_)
-        outcome = "time_jump";  // the simulator restarted: the robot is somewhere else, the caller decides again
-      else if (fresh && remaining <= tolerance)
-        outcome = "reached";
-      else if ((ros::WallTime::now() - fresh_at).toSec() > no_sensor_abort_)
-        outcome = "no_sensors";
-      else if ((ros::Time::now() - start).toSec() > timeout || ros::WallTime::now() - wall_start > wall_limit)
-        outcome = fresh ? "timeout" : "no_sensors";
-      if (!outcome.empty()) {
+      tb::DriveHomeStatus status;
+      status.fresh = answered && sensorsFresh(&why) && pose;
+      if (status.fresh) fresh_at = ros::WallTime::now();
+      status.remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
+      status.preempt_requested = action_->isPreemptRequested();
+      status.time_jumped = time_jumped_;
+      status.since_fresh_wall = (ros::WallTime::now() - fresh_at).toSec();
+      status.elapsed = (ros::Time::now() - start).toSec();
+      status.elapsed_wall = (ros::WallTime::now() - wall_start).toSec();
+      result.distance = status.remaining;
+      tb::DriveHomeOutcome outcome = tb::judgeDriveHome(status, limits);
+      if (outcome == tb::DriveHomeOutcome::kContinue && status.fresh && assist_.hasMap() &&
+          !assist_.reachable({pose->x, pose->y}, target)) {
+        ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
+        outcome = tb::DriveHomeOutcome::kNoPath;  // unreachable (walled off or outside the map): stop and say so
+      }
+      if (outcome != tb::DriveHomeOutcome::kContinue) {
         publish(out, state);  // stop
         lock.unlock();
-        result.success = outcome == "reached";
-        result.outcome = outcome;
-        if (outcome == "preempted")
+        result.success = outcome == tb::DriveHomeOutcome::kReached;
+        result.outcome = outcomeConstant(outcome);
+        if (outcome == tb::DriveHomeOutcome::kPreempted)
           action_->setPreempted(result);
         else if (result.success)
           action_->setSucceeded(result);
         else
-          action_->setAborted(result, outcome);
+          action_->setAborted(result, result.outcome);
         return;
       }
-      if (fresh && !map_.empty() &&
-          !tb::planPath(inflated_, {pose->x, pose->y}, target, tb::PathCost{&clearance_, path_clearance_, 5.0})) {
-        publish(out, state);  // unreachable (walled off or outside the map): stop and say so
-        lock.unlock();
-        ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
-        result.success = false;
-        result.outcome = "no_path";
-        action_->setAborted(result, "no_path");
-        return;
-      }
-      if (fresh) {
-        std::string controller = "drive_home";
-        out = dwaCommand(*pose, target, &controller, true, true);
-        state.reason = controller;
+      if (status.fresh) {
+        const tb::AssistCommand c = assist(*pose, target, true, true);
+        out = twist(c.cmd);
+        state.reason = c.mode == tb::AssistMode::kPlan ? "drive_home" : tb::modeName(c.mode);
       } else {
         state.reason = why;
       }
       last_scan = scan_ ? scan_->header.stamp : ros::Time();
       publish(out, state);
-      if (!fresh) {
+      if (!status.fresh) {
         // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
         // (sim time) in a moment of wall time, before the missing node is back.
         lock.unlock();
@@ -596,53 +500,36 @@ class Arbiter {
         lock.lock();
       }
       tb_msgs::DriveHomeFeedback fb;
-      fb.distance = remaining;
+      fb.distance = status.remaining;
       fb.controller = state.reason;
       action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
       answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
         return scan_ && scan_->header.stamp > last_scan;
-      }) || !sync_to_clock_;
+      }) || !p_.sync_to_clock;
     }
   }
 
   ros::NodeHandle nh_;
+  const tb::ArbiterParams p_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
   ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
-  std::optional<tb::DwaPlanner> planner_;
+  tb::Takeover takeover_;
+  tb::AssistController assist_;
   std::mutex mutex_;
   std::condition_variable scan_cv_;
-  tb::Grid map_, inflated_;
-  std::vector<float> clearance_;
-  double path_clearance_ = 0.35;
   sensor_msgs::LaserScanConstPtr scan_;
   ros::Time used_scan_;  // stamp of the scan the last decision was made on
   nav_msgs::OdometryConstPtr odom_;
   ros::WallTime scan_wall_, odom_wall_, map_odom_wall_;  // when each last arrived
   bool map_odom_static_ = false;
   bool time_jumped_ = false;  // a scan went back in time since the drive home started
-  double wall_timeout_ = 1.0, no_sensor_abort_ = 10.0;
   std::optional<tb::Point> goal_;
-  std::optional<std::vector<tb::Point>> path_;
-  tb::Point path_goal_;
-  tb::StuckDetector stuck_;
-  int replan_counter_ = 0;
-  bool dwa_in_charge_ = false;
   std::atomic<bool> driving_home_{false};
-  uint32_t takeovers_ = 0, dwa_steps_ = 0, dqn_steps_ = 0;
-  double backup_speed_ = 0.05, backup_check_ = 0.4, rotate_threshold_ = 1.0;
-  double rotate_sign_ = 0.0;  // the direction of the turn in progress (0: none)
-  double takeover_, sensor_timeout_, lookahead_, inflation_, local_radius_, local_resolution_;
-  double home_tolerance_, home_timeout_, stuck_time_, recovery_turn_;
-  bool sync_to_clock_ = true;
-  double sensor_x_ = -0.032;
-  double recovery_time_ = 1.0, recovery_until_ = 0.0, recovery_w_ = 0.0;
-  int occupied_threshold_;
-  tb::UnknownPolicy unknown_;
-  std::string map_frame_, odom_frame_, base_frame_;
+  uint32_t dwa_steps_ = 0, dqn_steps_ = 0;
 };
 
 int main(int argc, char** argv) {
@@ -650,7 +537,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<Arbiter> arbiter;
   try {
-    arbiter = std::make_unique<Arbiter>(nh, pnh);
+    arbiter = std::make_unique<Arbiter>(nh, loadParams(pnh));
   } catch (const std::invalid_argument& e) {
     ROS_FATAL("dwa_arbiter: %s", e.what());
     return 2;

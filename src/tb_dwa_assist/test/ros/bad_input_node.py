@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""The arbiter survives a malformed /map and NaN commands: zero velocity for those, service as usual after."""
+"""The arbiter survives a malformed /map and NaN commands: zero velocity for those, service as usual after. A bad
+parameter stops it at start with one line naming the key, what was expected and what was given."""
 
 import math
+import subprocess
 import threading
 import unittest
 
@@ -65,6 +67,28 @@ class TestArbiterBadInput(unittest.TestCase):
         s = send(0.15, 0.0)
         self.assertEqual(s.controller, "dqn")
         self.assertEqual(s.cmd.linear.x, 0.15)
+
+    def test_a_bad_parameter_is_one_fatal_line(self) -> None:
+        cases = [
+            ("_takover_distance:=0.1", ["unknown parameter 'takover_distance'"]),
+            ("_c2:=two", ["parameter 'c2'", "expected a number >= 0", "got 'two'"]),
+            ("_takeover_distance:=-0.2", ["parameter 'takeover_distance'", "> 0", "-0.2"]),
+            ("_v_samples:=2.5", ["parameter 'v_samples'", "an integer"]),
+            ("_unknown_cells:=maybe", ["'free' or 'occupied'", "'maybe'"]),
+        ]
+        for i, (arg, words) in enumerate(cases):
+            # a name per case: private parameters stay on the parameter server after the node exits
+            proc = subprocess.run(
+                ["rosrun", "tb_dwa_assist", "dwa_arbiter", f"__name:=arbiter_bad_param_{i}", arg],
+                capture_output=True,
+                text=True,
+                timeout=60,
+            )
+            self.assertEqual(proc.returncode, 2, f"{arg}: {proc.stdout} {proc.stderr}")
+            fatal = [line for line in (proc.stdout + proc.stderr).splitlines() if "FATAL" in line]
+            self.assertEqual(len(fatal), 1, proc.stdout + proc.stderr)
+            for w in words:
+                self.assertIn(w, fatal[0])
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import rostest
 from geometry_msgs.msg import Pose2D
 from nav_msgs.msg import Odometry
 
-from tb_msgs.msg import DriveHomeAction, DriveHomeGoal
+from tb_msgs.msg import DriveHomeAction, DriveHomeGoal, DriveHomeResult
 from tb_msgs.srv import Teleport
 
 POSES = [(2.6, 1.9, 0.0), (1.6, 0.2, math.pi), (0.3, 1.8, -1.0), (2.9, 0.1, 1.5), (1.4, 1.0, 0.5)]
@@ -29,7 +29,7 @@ class TestDriveHome(unittest.TestCase):
             goal = DriveHomeGoal(target=Pose2D(0.0, 0.0, 0.0), tolerance=0.1, timeout=120.0)
             client.send_goal(goal)
             self.assertTrue(self._wait(client), "no result")
-            result = client.get_result()
+            result = self._result(client)
             truth = rospy.wait_for_message("/stage_sim/ground_truth", Odometry, timeout=10.0).pose.pose.position
             self.assertTrue(result.success, f"from ({x}, {y}): {result.outcome}, {result.distance:.2f} m left")
             self.assertLess(math.hypot(truth.x, truth.y), 0.15, f"from ({x}, {y}) ended at ({truth.x}, {truth.y})")
@@ -41,7 +41,18 @@ class TestDriveHome(unittest.TestCase):
         self.assertTrue(client.wait_for_server(rospy.Duration(30.0)))
         client.send_goal(DriveHomeGoal(target=Pose2D(9.0, 9.0, 0.0), tolerance=0.1, timeout=30.0))
         self.assertTrue(self._wait(client), "no result")
-        self.assertEqual(client.get_result().outcome, "no_path")
+        self.assertEqual(self._result(client).outcome, DriveHomeResult.NO_PATH)
+
+    def _result(self, client):
+        """The status topic can report the end before the result message has arrived (two topics)."""
+        import threading
+
+        for _ in range(50):
+            result = client.get_result()
+            if result is not None:
+                return result
+            threading.Event().wait(0.1)
+        self.fail("the goal ended but no result arrived within 5 s")
 
     def _wait(self, client) -> bool:
         import threading

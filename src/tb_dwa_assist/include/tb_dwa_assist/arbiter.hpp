@@ -1,0 +1,137 @@
+// The arbiter's policy without ROS: who drives (the paper's takeover rule, §3.4), what the DWA commands when it
+// drives (global path, look-ahead, recovery, back-up, turn direction), and how a drive home ends. The dwa_arbiter
+// node feeds it messages and time; tests and in-process runs feed it directly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "tb_dwa_assist/astar.hpp"
+#include "tb_dwa_assist/dwa.hpp"
+#include "tb_dwa_assist/params.hpp"
+#include "tb_dwa_assist/stuck.hpp"
+
+namespace tb_dwa_assist {
+
+// A LaserScan's ranges and layout (no copy).
+struct ScanView {
+  const float* ranges = nullptr;
+  std::size_t count = 0;
+  double angle_min = 0.0, angle_increment = 0.0, range_min = 0.0, range_max = 0.0;
+};
+
+// The closest valid return (range_max when there is none; 1e9 without a scan).
+double closestReturn(const ScanView& scan);
+
+// The returns as world points, measured from the LiDAR sensor_x ahead of base_footprint at `pose`.
+std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double sensor_x);
+
+// Who drives: the DWA while the closest return is within the takeover distance, the DQN otherwise.
+class Takeover {
+ public:
+  explicit Takeover(double distance) : distance_(distance) {}
+  struct Decision {
+    bool dwa = false;           // the DWA drives this step
+    bool new_takeover = false;  // the DQN drove the step before
+  };
+  Decision update(double closest);
+  void reset() { in_charge_ = false; }
+  bool dwaInCharge() const { return in_charge_; }
+  std::uint32_t takeovers() const { return takeovers_; }
+
+ private:
+  double distance_;
+  bool in_charge_ = false;
+  std::uint32_t takeovers_ = 0;
+};
+
+// What the DWA side did: followed its plan, turned in place toward free space (stuck, or no admissible arc), or
+// turned toward the path before driving (drive home).
+enum class AssistMode : std::uint8_t { kPlan, kRecovery, kRotate };
+const char* modeName(AssistMode mode);
+
+struct AssistInput {
+  Pose2D pose;       // base_footprint in the map frame
+  Velocity current;  // from odometry
+  ScanView scan;
+  double now = 0.0;           // s (sim time)
+  Point target;               // the goal, or a point ahead of the robot
+  bool has_goal = true;       // plan a path to the target and judge progress on it
+  bool rotate_first = false;  // drive home: turn in place toward the path when facing away from it
+};
+
+struct AssistCommand {
+  Velocity cmd;
+  AssistMode mode = AssistMode::kPlan;
+  std::optional<DwaResult> plan;  // the arcs scored, when the planner ran
+  Point steered;                  // the point the heading term aimed at
+  bool no_path = false;           // a map and a goal, but A* found no path: steering straight for the goal
+};
+
+class AssistController {
+ public:
+  explicit AssistController(const ArbiterParams& params);
+
+  // A new map (occupied cells): inflated for A*, its distance field for path costs; the cached path is dropped.
+  void setMap(Grid map);
+  bool hasMap() const { return !map_.empty(); }
+  // Whether A* finds a path (drive home asks before driving).
+  bool reachable(Point from, Point to) const;
+
+  // A new goal or map: plan the path again.
+  void resetPath() { path_.reset(); }
+  // Progress is judged from now on (a takeover starts): forget the stuck timer and a recovery turn in progress.
+  void restartProgress();
+  // Everything: a drive home starts, or time went back.
+  void reset();
+
+  AssistCommand command(const AssistInput& in);
+
+  const DwaPlanner& planner() const { return planner_; }
+
+ private:
+  Velocity safeTurn(const Pose2D& pose, const ObstacleField& field, double w) const;
+
+  ArbiterParams params_;
+  DwaPlanner planner_;
+  Grid map_, inflated_;
+  std::vector<float> clearance_;
+  std::optional<std::vector<Point>> path_;
+  Point path_goal_;
+  int replan_counter_ = 0;
+  StuckDetector stuck_;
+  double recovery_until_ = 0.0, recovery_w_ = 0.0;
+  double rotate_sign_ = 0.0;  // the direction of the turn in place in progress (0: none)
+};
+
+// How a drive home ends, checked once per step.
+enum class DriveHomeOutcome : std::uint8_t {
+  kContinue,
+  kReached,
+  kPreempted,
+  kTimeJump,
+  kNoSensors,
+  kTimeout,
+  kNoPath
+};
+const char* outcomeName(DriveHomeOutcome outcome);
+
+struct DriveHomeStatus {
+  bool preempt_requested = false;
+  bool time_jumped = false;       // a scan went back in time since the drive started
+  bool fresh = false;             // sensors and pose usable this step
+  double remaining = 1e9;         // m to the target
+  double since_fresh_wall = 0.0;  // s (wall) since the sensors were last usable
+  double elapsed = 0.0;           // s (sim time) since the goal arrived
+  double elapsed_wall = 0.0;      // s (wall)
+};
+
+struct DriveHomeLimits {
+  double tolerance = 0.1, timeout = 120.0, no_sensor_abort = 10.0, wall_limit = 600.0;
+};
+
+DriveHomeOutcome judgeDriveHome(const DriveHomeStatus& status, const DriveHomeLimits& limits);
+
+}  // namespace tb_dwa_assist

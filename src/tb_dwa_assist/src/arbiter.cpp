@@ -1,0 +1,186 @@
+#include "tb_dwa_assist/arbiter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tb_dwa_assist {
+
+double closestReturn(const ScanView& scan) {
+  if (scan.ranges == nullptr) return 1e9;
+  double best = scan.range_max;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    const float r = scan.ranges[i];
+    if (std::isfinite(r) && r >= scan.range_min && r <= scan.range_max) best = std::min(best, double(r));
+  }
+  return best;
+}
+
+std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double sensor_x) {
+  std::vector<Point> pts;
+  const double sx = pose.x + sensor_x * std::cos(pose.yaw), sy = pose.y + sensor_x * std::sin(pose.yaw);
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r) || r < scan.range_min || r > scan.range_max) continue;
+    const double a = pose.yaw + scan.angle_min + double(i) * scan.angle_increment;
+    pts.push_back({sx + r * std::cos(a), sy + r * std::sin(a)});
+  }
+  return pts;
+}
+
+Takeover::Decision Takeover::update(double closest) {
+  Decision d;
+  d.dwa = closest <= distance_ + 1e-6;  // the scan is float32: 0.17 must count as 0.17
+  d.new_takeover = d.dwa && !in_charge_;
+  if (d.new_takeover) ++takeovers_;
+  in_charge_ = d.dwa;
+  return d;
+}
+
+const char* modeName(AssistMode mode) {
+  switch (mode) {
+    case AssistMode::kPlan:
+      return "plan";
+    case AssistMode::kRecovery:
+      return "recovery";
+    case AssistMode::kRotate:
+      return "rotate";
+  }
+  return "?";
+}
+
+AssistController::AssistController(const ArbiterParams& params)
+    : params_(params), planner_(params.dwa), stuck_(params.stuck_time, 0.05) {}
+
+void AssistController::setMap(Grid map) {
+  inflated_ = map.inflated(params_.inflation);
+  clearance_ = map.distanceField();
+  map_ = std::move(map);
+  path_.reset();
+}
+
+bool AssistController::reachable(Point from, Point to) const {
+  return planPath(inflated_, from, to, PathCost{&clearance_, params_.path_clearance, 5.0}).has_value();
+}
+
+void AssistController::restartProgress() {
+  stuck_.reset();
+  recovery_until_ = 0.0;
+}
+
+void AssistController::reset() {
+  restartProgress();
+  rotate_sign_ = 0.0;
+  path_.reset();
+}
+
+AssistCommand AssistController::command(const AssistInput& in) {
+  AssistCommand out;
+  const Pose2D& pose = in.pose;
+  Point target = in.target;
+  const DwaConfig& c = planner_.config();
+  ObstacleField field({pose.x, pose.y}, params_.local_radius, params_.local_resolution);
+  field.addMap(map_);
+  field.addPoints(scanPoints(in.scan, pose, c.footprint.sensor_x));
+  field.build();
+  if (const auto back = backUpCommand(pose, field, c.footprint, params_.backup_speed, params_.backup_check, c.dt)) {
+    out.mode = AssistMode::kRecovery;  // backing out of the clearance: no forward arc can leave it
+    out.cmd = Velocity{back->v, 0.0};
+    return out;
+  }
+  if (in.now < recovery_until_) {  // keep turning toward free space for a while once stuck
+    out.mode = AssistMode::kRecovery;
+    out.cmd = safeTurn(pose, field, recovery_w_);
+    return out;
+  }
+  if (!map_.empty() && in.has_goal) {
+    if (!path_ || path_goal_.x != target.x || path_goal_.y != target.y || ++replan_counter_ % 10 == 0) {
+      path_ = planPath(inflated_, {pose.x, pose.y}, target, PathCost{&clearance_, params_.path_clearance, 5.0});
+      path_goal_ = target;
+    }
+    out.no_path = !path_;
+    if (path_)
+      target = lookaheadPoint(*path_, {pose.x, pose.y}, params_.lookahead, &inflated_, params_.inflation + 0.03);
+  }
+  out.steered = target;
+  if (in.rotate_first && params_.rotate_threshold > 0.0) {
+    const double error = wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
+    if (std::abs(error) > params_.rotate_threshold) {
+      // Keep the direction once turning: near a wall the short way can be blocked (the off-centre LiDAR swings
+      // toward it), and re-choosing the short way every period would swing back and forth forever.
+      const double sign = rotate_sign_ != 0.0 ? rotate_sign_ : (error > 0.0 ? 1.0 : -1.0);
+      const Velocity turn = safeTurn(pose, field, sign * params_.recovery_turn);
+      if (turn.w != 0.0) {
+        rotate_sign_ = turn.w > 0.0 ? 1.0 : -1.0;
+        out.mode = AssistMode::kRotate;
+        out.cmd = turn;
+        return out;
+      }
+    }
+  }
+  rotate_sign_ = 0.0;
+  out.plan = planner_.plan(pose, in.current, target, field);
+  // Progress is judged on the final target: the look-ahead point moves with the robot.
+  const bool stuck = in.has_goal && stuck_.update(in.now, std::hypot(in.target.x - pose.x, in.target.y - pose.y));
+  if (!out.plan->found || stuck) {
+    std::vector<double> ranges(in.scan.ranges, in.scan.ranges + in.scan.count);
+    const Velocity rec = recoveryCommand(ranges.data(), int(ranges.size()), in.scan.angle_min, in.scan.angle_increment,
+                                         params_.recovery_turn);
+    out.mode = AssistMode::kRecovery;
+    if (stuck) {
+      stuck_.reset();
+      recovery_until_ = in.now + params_.recovery_time;
+      recovery_w_ = rec.w;
+    }
+    out.cmd = safeTurn(pose, field, rec.w);
+    return out;
+  }
+  out.cmd = out.plan->cmd;
+  return out;
+}
+
+// Turning in place swings the off-centre LiDAR: turn the preferred way if that keeps the footprint clear over one
+// period, else the other way, else stay still.
+Velocity AssistController::safeTurn(const Pose2D& pose, const ObstacleField& field, double w) const {
+  const Footprint& fp = planner_.config().footprint;
+  const double now_gap = gapAt(pose, field, fp);
+  for (double sign : {1.0, -1.0}) {
+    const double turn = sign * w;
+    const Pose2D next{pose.x, pose.y, pose.yaw + turn * planner_.config().period};
+    const double gap = gapAt(next, field, fp);
+    if (gap > 0.0 || gap >= now_gap) return Velocity{0.0, turn};
+  }
+  return Velocity{};
+}
+
+const char* outcomeName(DriveHomeOutcome outcome) {
+  switch (outcome) {
+    case DriveHomeOutcome::kContinue:
+      return "";
+    case DriveHomeOutcome::kReached:
+      return "reached";
+    case DriveHomeOutcome::kPreempted:
+      return "preempted";
+    case DriveHomeOutcome::kTimeJump:
+      return "time_jump";
+    case DriveHomeOutcome::kNoSensors:
+      return "no_sensors";
+    case DriveHomeOutcome::kTimeout:
+      return "timeout";
+    case DriveHomeOutcome::kNoPath:
+      return "no_path";
+  }
+  return "?";
+}
+
+DriveHomeOutcome judgeDriveHome(const DriveHomeStatus& s, const DriveHomeLimits& limits) {
+  if (s.preempt_requested) return DriveHomeOutcome::kPreempted;
+  // The simulator restarted: the robot is somewhere else, the caller decides again.
+  if (s.time_jumped) return DriveHomeOutcome::kTimeJump;
+  if (s.fresh && s.remaining <= limits.tolerance) return DriveHomeOutcome::kReached;
+  if (s.since_fresh_wall > limits.no_sensor_abort) return DriveHomeOutcome::kNoSensors;
+  if (s.elapsed > limits.timeout || s.elapsed_wall > limits.wall_limit)
+    return s.fresh ? DriveHomeOutcome::kTimeout : DriveHomeOutcome::kNoSensors;
+  return DriveHomeOutcome::kContinue;
+}
+
+}  // namespace tb_dwa_assist

@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "maze.hpp"
+#include "tb_dwa_assist/arbiter.hpp"
+
+using namespace tb_dwa_assist;
+
+namespace {
+
+// A 360-beam scan of a straight wall `d` metres ahead of the LiDAR (facing +x), nothing elsewhere (range_max).
+struct WallScan {
+  std::vector<float> ranges;
+  ScanView view() const {
+    ScanView v;
+    v.ranges = ranges.data();
+    v.count = ranges.size();
+    v.angle_min = 0.0;
+    v.angle_increment = 2 * M_PI / 360;
+    v.range_min = 0.12;
+    v.range_max = 3.5;
+    return v;
+  }
+};
+
+WallScan wallAhead(double d) {
+  WallScan s;
+  for (int i = 0; i < 360; ++i) {
+    const double a = i * 2 * M_PI / 360;
+    const double c = std::cos(a);
+    s.ranges.push_back(c > 0.05 ? static_cast<float>(std::min(3.5, d / c)) : 3.5f);
+  }
+  return s;
+}
+
+AssistInput at(const Pose2D& pose, const ScanView& scan, Point target, double now = 0.0) {
+  AssistInput in;
+  in.pose = pose;
+  in.scan = scan;
+  in.target = target;
+  in.now = now;
+  return in;
+}
+
+}  // namespace
+
+TEST(Scan, ClosestReturnSkipsInvalidRanges) {
+  WallScan s = wallAhead(0.5);
+  s.ranges[3] = 0.0f;  // a no-return as hls_lfcd_lds_driver reports it
+  s.ranges[4] = std::nanf("");
+  EXPECT_NEAR(closestReturn(s.view()), 0.5, 1e-6);
+  EXPECT_EQ(closestReturn(ScanView{}), 1e9);
+}
+
+TEST(Scan, PointsAreMeasuredFromTheLidar) {
+  const WallScan s = wallAhead(0.5);
+  const auto pts = scanPoints(s.view(), {1.0, 0.0, 0.0}, -0.032);
+  ASSERT_FALSE(pts.empty());
+  EXPECT_NEAR(pts.front().x, 1.0 - 0.032 + 0.5, 1e-6);  // beam 0, straight ahead
+}
+
+TEST(Takeover, ThePapersRuleAtSeventeenCentimetresCountingRuns) {
+  Takeover t(0.17);
+  EXPECT_FALSE(t.update(0.30).dwa);
+  const auto first = t.update(0.17f);  // float32 scan value of 0.17 counts
+  EXPECT_TRUE(first.dwa);
+  EXPECT_TRUE(first.new_takeover);
+  const auto second = t.update(0.16);
+  EXPECT_TRUE(second.dwa);
+  EXPECT_FALSE(second.new_takeover);
+  EXPECT_FALSE(t.update(0.18).dwa);  // hands back on the first scan above the distance
+  EXPECT_TRUE(t.update(0.15).new_takeover);
+  EXPECT_EQ(t.takeovers(), 2u);
+  t.reset();
+  EXPECT_FALSE(t.dwaInCharge());
+}
+
+TEST(Assist, NearAWallItDrivesNoFasterThanItCanStopBeforeContact) {
+  AssistController c{ArbiterParams{}};
+  // the wall 0.16 m from the LiDAR, the target beyond it: 2.5 cm outside the LiDAR disc's 0.135 m
+  const WallScan s = wallAhead(0.16);
+  const AssistCommand cmd = c.command(at({0, 0, 0}, s.view(), {2.0, 0.0}));
+  ASSERT_EQ(cmd.mode, AssistMode::kPlan);
+  ASSERT_TRUE(cmd.plan && cmd.plan->found);
+  const Candidate& best = cmd.plan->candidates[static_cast<std::size_t>(cmd.plan->best)];
+  EXPECT_TRUE(best.admissible);
+  // one period at v, then braking at acc_v, ends before the first contact along the arc
+  const double acc = std::min(c.planner().config().planner.acc_v, c.planner().config().robot.acc_v);
+  EXPECT_LE(cmd.cmd.v * 0.2 + cmd.cmd.v * cmd.cmd.v / (2 * acc), best.gap.distance_to_hit + 1e-9);
+  EXPECT_LT(cmd.cmd.v, 0.05);
+}
+
+TEST(Assist, InsideTheClearanceItBacksOut) {
+  AssistController c{ArbiterParams{}};
+  const WallScan s = wallAhead(0.12);
+  const AssistCommand cmd = c.command(at({0, 0, 0}, s.view(), {2.0, 0.0}));
+  EXPECT_EQ(cmd.mode, AssistMode::kRecovery);
+  EXPECT_LT(cmd.cmd.v, 0.0);
+  EXPECT_EQ(cmd.cmd.w, 0.0);
+}
+
+TEST(Assist, InOpenSpaceItPlansTowardTheTarget) {
+  AssistController c{ArbiterParams{}};
+  const WallScan s = wallAhead(3.4);
+  const AssistCommand cmd = c.command(at({0, 0, 0}, s.view(), {1.0, 0.0}));
+  EXPECT_EQ(cmd.mode, AssistMode::kPlan);
+  ASSERT_TRUE(cmd.plan.has_value());
+  EXPECT_TRUE(cmd.plan->found);
+  EXPECT_GT(cmd.cmd.v, 0.0);
+}
+
+TEST(Assist, DriveHomeTurnsTowardAPathBehindItAndKeepsTheDirection) {
+  AssistController c{ArbiterParams{}};
+  const WallScan s = wallAhead(3.4);
+  AssistInput in = at({0, 0, 0}, s.view(), {-1.0, 0.05});
+  in.rotate_first = true;
+  const AssistCommand first = c.command(in);
+  EXPECT_EQ(first.mode, AssistMode::kRotate);
+  EXPECT_EQ(first.cmd.v, 0.0);
+  ASSERT_NE(first.cmd.w, 0.0);
+  in.target = {-1.0, -0.05};  // the short way is now the other way: the turn in progress goes on
+  const AssistCommand second = c.command(in);
+  EXPECT_EQ(second.mode, AssistMode::kRotate);
+  EXPECT_EQ(std::signbit(second.cmd.w), std::signbit(first.cmd.w));
+}
+
+TEST(Assist, WithTheMazeMapItFollowsTheGlobalPath) {
+  AssistController c{ArbiterParams{}};
+  c.setMap(test::mazeGrid());
+  ASSERT_TRUE(c.hasMap());
+  EXPECT_TRUE(c.reachable({0.0, 0.0}, {2.7, 1.8}));
+  EXPECT_FALSE(c.reachable({0.0, 0.0}, {3.15, 0.9}));  // the walled-in router
+  const WallScan open = wallAhead(3.4);
+  // from the start the path to the right corridor goes up the left corridor first: the steered point is up, not right
+  const AssistCommand cmd = c.command(at({0.0, 0.0, M_PI / 2}, open.view(), {2.7, 0.2}));
+  EXPECT_FALSE(cmd.no_path);
+  EXPECT_GT(cmd.steered.y, 0.2);
+  EXPECT_LT(cmd.steered.x, 0.5);
+}
+
+TEST(Assist, StuckForLongerThanTheWindowItTurnsTowardFreeSpace) {
+  ArbiterParams p;
+  p.stuck_time = 1.0;
+  AssistController c{p};
+  const WallScan s = wallAhead(3.4);
+  AssistCommand cmd;
+  for (double t = 0.0; t <= 1.5; t += 0.2) cmd = c.command(at({0, 0, 0}, s.view(), {1.0, 0.0}, t));  // never moves
+  EXPECT_EQ(cmd.mode, AssistMode::kRecovery);
+  EXPECT_EQ(cmd.cmd.v, 0.0);
+  // the recovery turn lasts recovery_time, then planning resumes; restartProgress() forgets it at once
+  c.restartProgress();
+  EXPECT_EQ(c.command(at({0, 0, 0}, s.view(), {1.0, 0.0}, 1.7)).mode, AssistMode::kPlan);
+}
+
+TEST(DriveHome, OutcomesInTheirOrder) {
+  const DriveHomeLimits lim{0.1, 120.0, 10.0, 600.0};
+  DriveHomeStatus s;
+  s.fresh = true;
+  s.remaining = 0.5;
+  EXPECT_EQ(judgeDriveHome(s, lim), DriveHomeOutcome::kContinue);
+  s.remaining = 0.08;
+  EXPECT_EQ(judgeDriveHome(s, lim), DriveHomeOutcome::kReached);
+  s.time_jumped = true;
+  EXPECT_EQ(judgeDriveHome(s, lim), DriveHomeOutcome::kTimeJump);
+  s.preempt_requested = true;
+  EXPECT_EQ(judgeDriveHome(s, lim), DriveHomeOutcome::kPreempted);
+  DriveHomeStatus late;
+  late.fresh = true;
+  late.remaining = 0.5;
+  late.elapsed = 121.0;
+  EXPECT_EQ(judgeDriveHome(late, lim), DriveHomeOutcome::kTimeout);
+  late.fresh = false;
+  EXPECT_EQ(judgeDriveHome(late, lim), DriveHomeOutcome::kNoSensors);
+  DriveHomeStatus blind;
+  blind.since_fresh_wall = 11.0;
+  EXPECT_EQ(judgeDriveHome(blind, lim), DriveHomeOutcome::kNoSensors);
+  EXPECT_STREQ(outcomeName(DriveHomeOutcome::kNoPath), "no_path");
+}
