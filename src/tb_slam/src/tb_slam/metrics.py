@@ -106,7 +106,7 @@ def ate(estimate: np.ndarray, truth: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
-class RelationsError:
+class RelationStats:
     count: int
     translation_mean: float  # m, mean over relations of |t error|
     translation_std: float
@@ -138,7 +138,7 @@ def load_relations(path: str) -> np.ndarray:
 
 def relations_error(
     times: np.ndarray, poses: np.ndarray, relations: np.ndarray, tolerance: float = 1e-3
-) -> RelationsError:
+) -> RelationStats:
     """Kümmerle et al. 2009: for each relation (t1, t2, dx, dy, dyaw), the error between the ground-truth relative
     pose and the estimate's relative pose between the poses at t1 and t2 (matched within `tolerance` seconds)."""
     times = np.asarray(times, dtype=np.float64)
@@ -161,7 +161,7 @@ def relations_error(
     err = relative_array(relations[:, 2:5], est)
     trans = np.hypot(err[:, 0], err[:, 1])
     rot = np.abs(wrap_array(err[:, 2]))
-    return RelationsError(
+    return RelationStats(
         len(relations),
         float(trans.mean()),
         float(trans.std()),

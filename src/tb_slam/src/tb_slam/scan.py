@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 
-class ScanError(ValueError):
+class LaserScanError(ValueError):
     """A scan the filter cannot use; the message names the field, expected and received values."""
 
 
@@ -46,18 +46,20 @@ def prepare(
     as REP 117), NaN, and ranges outside [range_min, max_range] are skipped, as GMapping skips them."""
     r = np.asarray(ranges, dtype=np.float64)
     if r.ndim != 1 or r.size == 0:
-        raise ScanError(f"{where}: ranges: expected a non-empty list of ranges, got shape {r.shape}")
+        raise LaserScanError(f"{where}: ranges: expected a non-empty list of ranges, got shape {r.shape}")
     for name, value in (("angle_min", angle_min), ("angle_increment", angle_increment), ("range_min", range_min)):
         if not math.isfinite(value):
-            raise ScanError(f"{where}: {name}: expected a finite number, got {value}")
+            raise LaserScanError(f"{where}: {name}: expected a finite number, got {value}")
     if angle_increment == 0.0:
-        raise ScanError(f"{where}: angle_increment: expected a non-zero beam spacing, got 0.0")
+        raise LaserScanError(f"{where}: angle_increment: expected a non-zero beam spacing, got 0.0")
     if not max_range > 0:
-        raise ScanError(f"{where}: range_max: expected > 0, got {max_range}")
+        raise LaserScanError(f"{where}: range_max: expected > 0, got {max_range}")
     with np.errstate(invalid="ignore"):
         usable = np.isfinite(r) & (r >= max(range_min, 1e-9)) & (r <= max_range)
     with np.errstate(over="ignore", invalid="ignore"):
         angles = beam_angles(r.size, angle_min, angle_increment)
     if not np.all(np.isfinite(angles)):
-        raise ScanError(f"{where}: angle_min + i * angle_increment: not finite for {r.size} beams ({angle_increment})")
+        raise LaserScanError(
+            f"{where}: angle_min + i * angle_increment: not finite for {r.size} beams ({angle_increment})"
+        )
     return Beams(np.where(usable, r, 0.0), np.cos(angles), np.sin(angles))

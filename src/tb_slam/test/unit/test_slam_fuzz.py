@@ -13,7 +13,7 @@ from tb_slam.carmen import CarmenError, read_carmen
 from tb_slam.grid import GridSpec
 from tb_slam.mapio import MapFileError, load_map, save_map
 from tb_slam.msg_conversion import from_occupancy_grid
-from tb_slam.scan import ScanError, prepare
+from tb_slam.scan import LaserScanError, prepare
 
 values = st.recursive(
     st.none() | st.booleans() | st.floats(allow_nan=True, allow_subnormal=False) | st.integers() | st.text(max_size=8),
@@ -90,7 +90,7 @@ def test_random_carmen_lines(tmp_path_factory, lines):
 def test_any_laser_scan_fields(ranges, angle_min, increment, range_min, range_max):
     try:
         beams = prepare(ranges, angle_min, increment, range_min, range_max, where="/scan")
-    except ScanError as exc:
+    except LaserScanError as exc:
         assert "/scan" in str(exc)
         return
     for part in (beams.ranges, beams.cos, beams.sin):

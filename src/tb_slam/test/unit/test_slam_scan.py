@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from tb_slam.scan import ScanError, beam_angles, prepare
+from tb_slam.scan import LaserScanError, beam_angles, prepare
 
 
 def test_both_no_return_forms_and_nan_are_skipped():
@@ -39,5 +39,5 @@ def test_angles_are_computed_never_assumed(count, angle_min, inc):
 def test_unusable_scans_name_the_field(kwargs, field):
     args = {"ranges": [1.0, 2.0], "angle_min": 0.0, "angle_increment": 0.1, "range_min": 0.12, "max_range": 3.49}
     args.update(kwargs)
-    with pytest.raises(ScanError, match=field):
+    with pytest.raises(LaserScanError, match=field):
         prepare(**args)
