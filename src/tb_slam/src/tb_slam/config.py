@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from tb_common.config import ConfigError, constraint, from_dict, non_negative, positive, unit_interval
+from tb_slam.grid import UNKNOWN_POLICIES
 
 
 @dataclass(frozen=True)
@@ -84,18 +86,85 @@ GMAPPING_IGNORED = {
 }
 
 
-def slam_config(data: dict[str, Any] | None, source: str = "slam config") -> SlamConfig:
-    """Build a SlamConfig from our names or slam_gmapping's (e.g. TurtleBot3's gmapping_params.yaml)."""
+def _our_names(data: Any, source: str, prefix: str = "") -> dict[str, Any]:
+    """slam_gmapping's names turned into ours, its ROS-side and ineffective parameters dropped."""
     if data is None:
-        data = {}
+        return {}
     if not isinstance(data, dict):
-        raise ConfigError(f"{source}: expected a mapping, got {data!r}")
+        where = f"field '{prefix[:-1]}': " if prefix else ""
+        raise ConfigError(f"{source}: {where}expected a mapping, got {data!r}")
     renamed: dict[str, Any] = {}
     for key, value in data.items():
         if key in GMAPPING_IGNORED:
             continue
         name = GMAPPING_NAMES.get(key, key)
         if name in renamed:
-            raise ConfigError(f"{source}: field '{name}' given twice (as '{key}' and under another name)")
+            raise ConfigError(f"{source}: field '{prefix}{name}' given twice (as '{key}' and under another name)")
         renamed[name] = value
-    return from_dict(SlamConfig, renamed, source=source)
+    return renamed
+
+
+def slam_config(data: dict[str, Any] | None, source: str = "slam config") -> SlamConfig:
+    """Build a SlamConfig from our names or slam_gmapping's (e.g. TurtleBot3's gmapping_params.yaml)."""
+    return from_dict(SlamConfig, _our_names(data, source), source=source)
+
+
+MODES = ("mapping", "localization")
+
+
+def _finite_pose(value: Any) -> bool:
+    return (
+        isinstance(value, list | tuple)
+        and len(value) == 3
+        and all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+    )
+
+
+@dataclass(frozen=True)
+class SlamNodeConfig:
+    """slam_node's private parameters (~name), slam_gmapping's names for the ROS side. config/ros.yaml ships these
+    defaults, config/slam.yaml the filter's (loaded into ~slam)."""
+
+    mode: str = field(default="mapping", metadata=constraint(lambda m: m in MODES, f"one of {MODES}"))
+    slam: SlamConfig = field(default_factory=SlamConfig)
+    map_frame: str = "map"
+    odom_frame: str = "odom"
+    base_frame: str = "base_footprint"
+    # s of sim time between /map publications
+    map_update_interval: float = field(default=2.0, metadata=constraint(non_negative, ">= 0 (s)"))
+    # s (wall) between map -> odom publications; <= 0: only after each filter update
+    transform_publish_period: float = 0.05
+    # s: map -> odom is dated this far ahead, as GMapping does (its default: the publish period)
+    tf_delay: float = 0.05
+    # s (wall) to wait for odom -> base_footprint at a scan's time
+    tf_timeout: float = field(default=0.5, metadata=constraint(non_negative, ">= 0 (s)"))
+    # what -1 cells become in map_binary (the DWA's 0/1 grid)
+    unknown_cells: str = field(
+        default="free", metadata=constraint(lambda u: u in UNKNOWN_POLICIES, f"one of {UNKNOWN_POLICIES}")
+    )
+    seed: int = 0
+    # localization: where the robot stood when odometry read zero, [x, y, yaw] in the map frame
+    initial_pose: tuple[float, float, float] = field(
+        default_factory=lambda: [0.0, 0.0, 0.0],
+        metadata=constraint(_finite_pose, "[x, y, yaw] in the map frame (finite numbers)"),
+    )
+    # s (wall) between saves of the localization estimate to ~saved_pose; <= 0: never
+    save_pose_period: float = 2.0
+    # map -> odom written by a previous run of the node (a respawn resumes from it); []: none
+    saved_pose: tuple[float, ...] = field(
+        default_factory=list,
+        metadata=constraint(lambda p: p == [] or _finite_pose(p), "[] or map -> odom [x, y, yaw] (finite numbers)"),
+    )
+
+    def __post_init__(self) -> None:
+        # The parameter server and YAML give lists (hence the list defaults, which fix the accepted type); tuples
+        # keep the frozen config unchanged.
+        object.__setattr__(self, "initial_pose", tuple(float(v) for v in self.initial_pose))
+        object.__setattr__(self, "saved_pose", tuple(float(v) for v in self.saved_pose))
+
+
+def slam_node_config(params: dict[str, Any] | None, source: str = "slam_node", prefix: str = "") -> SlamNodeConfig:
+    """slam_node's config from its private parameters; ~slam may use slam_gmapping's names."""
+    if isinstance(params, dict) and "slam" in params:
+        params = {**params, "slam": _our_names(params["slam"], source, prefix + "slam.")}
+    return from_dict(SlamNodeConfig, params, source=source, prefix=prefix)

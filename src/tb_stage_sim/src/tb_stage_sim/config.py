@@ -75,3 +75,29 @@ def noise_profile(name: str) -> SimConfig:
 
 def load_sim_config(path: str | Path) -> SimConfig:
     return load(SimConfig, path)
+
+
+MODES = ("lockstep", "realtime")
+
+
+@dataclass(frozen=True)
+class SimNodeConfig:
+    """stage_sim_node's private parameters (~name); the physics and sensor model are ~sim (config/sim.yaml and a
+    noise profile over it)."""
+
+    mode: str = field(default="lockstep", metadata=constraint(lambda m: m in MODES, f"one of {MODES}"))
+    sim: SimConfig = field(default_factory=SimConfig)
+    world: str = "maze_physical"  # a shipped world's name or a world YAML's path
+    seed: int = 0
+    # realtime mode: sim seconds per wall second, and /clock ticks per sim second
+    real_time_factor: float = field(default=1.0, metadata=constraint(positive, "> 0"))
+    clock_rate: float = field(default=100.0, metadata=constraint(positive, "> 0 (Hz)"))
+    # realtime mode: stop when no /cmd_vel came for this long (sim s), like the OpenCR firmware's motor timeout
+    cmd_vel_timeout: float = field(default=0.5, metadata=constraint(non_negative, ">= 0 (s)"))
+    # false: exactly a robot's bringup interface (no reset/teleport/set_goal, no contact topic)
+    services: bool = True
+    world_frame: str = "world"
+    odom_frame: str = "odom"
+    base_frame: str = "base_footprint"
+    base_link_frame: str = "base_link"
+    scan_frame: str = "base_scan"
