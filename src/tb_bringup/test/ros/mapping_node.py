@@ -16,7 +16,7 @@ from std_msgs.msg import Float64
 from tb_slam.grid import GridSpec, resample
 from tb_slam.mapio import load_map
 from tb_slam.metrics import score_map
-from tb_slam.msg_conversion import from_occupancy_grid
+from tb_slam.ros.msg_conversion import from_occupancy_grid
 from tb_stage_sim.raster import rasterize
 from tb_stage_sim.world import load_world
 

@@ -368,7 +368,7 @@ class MapGoals:
         rospy.Subscriber(topic, OccupancyGrid, self._on_map, queue_size=1)
 
     def _on_map(self, msg: OccupancyGrid) -> None:
-        from tb_slam.msg_conversion import from_occupancy_grid
+        from tb_slam.ros.msg_conversion import from_occupancy_grid
 
         try:
             grid, spec = from_occupancy_grid(msg, rospy.resolve_name(self.topic))

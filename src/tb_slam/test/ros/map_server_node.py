@@ -18,7 +18,7 @@ from nav_msgs.srv import GetMap
 
 from tb_slam.grid import GridSpec
 from tb_slam.mapio import load_map, save_map
-from tb_slam.msg_conversion import from_occupancy_grid
+from tb_slam.ros.msg_conversion import from_occupancy_grid
 
 GRID = np.zeros((30, 40), dtype=np.int8)
 GRID[0, :] = GRID[-1, :] = GRID[:, 0] = GRID[:, -1] = 100

@@ -12,7 +12,7 @@ from nav_msgs.msg import OccupancyGrid
 from tb_slam.carmen import CarmenError, read_carmen
 from tb_slam.grid import GridSpec
 from tb_slam.mapio import MapFileError, load_map, save_map
-from tb_slam.msg_conversion import from_occupancy_grid
+from tb_slam.ros.msg_conversion import from_occupancy_grid
 from tb_slam.scan import LaserScanError, prepare
 
 values = st.recursive(
