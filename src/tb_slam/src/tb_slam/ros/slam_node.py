@@ -351,3 +351,7 @@ def main() -> int:
     )
     rospy.spin()
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

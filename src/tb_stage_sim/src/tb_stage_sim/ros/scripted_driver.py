@@ -40,7 +40,7 @@ class ScriptedDriverConfig:
 
     # a named tour (tb_stage_sim.driver.TOURS); empty: ~waypoints
     tour: str = field(default="", metadata=constraint(lambda t: t == "" or t in TOURS, f"'' or one of {sorted(TOURS)}"))
-    waypoints: list = field(
+    waypoints: list[list[float]] = field(
         default_factory=lambda: [list(p) for p in MAZE_TOUR],
         metadata=constraint(_waypoints, "a non-empty list of [x, y] (finite numbers, world frame)"),
     )
@@ -136,7 +136,9 @@ class ScriptedDriver:
 def main() -> int:
     rospy.init_node("scripted_driver")
     try:
-        driver = ScriptedDriver(from_dict(ScriptedDriverConfig, rospy.get_param("~", {}), rospy.get_name(), "~"))
+        driver = ScriptedDriver(
+            from_dict(ScriptedDriverConfig, rospy.get_param("~", {}), source=rospy.get_name(), prefix="~")
+        )
     except ValueError as exc:
         rospy.logfatal(f"scripted_driver: {exc}")
         return 2
