@@ -3,6 +3,7 @@
 and keeps mapping on the next good one."""
 
 import math
+import subprocess
 import threading
 import time
 import unittest
@@ -106,6 +107,17 @@ class TestBadInput(unittest.TestCase):
         self.assertTrue(self.good_scan_updates(), "the node must keep mapping after bad scans")
         self.assertTrue(self.maps, "a map should have been published")
         self.assertNotIn("Traceback", "\n".join(self.logs))
+
+    def test_a_mistyped_parameter_is_one_fatal_line(self) -> None:
+        proc = subprocess.run(
+            ["rosrun", "tb_slam", "slam_node", "__name:=slam_typo", "_tf_dealy:=0.05"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        self.assertEqual(proc.returncode, 2, proc.stderr)
+        self.assertIn("unknown field(s) ['~tf_dealy']", proc.stderr)
+        self.assertNotIn("Traceback", proc.stderr)
 
 
 if __name__ == "__main__":

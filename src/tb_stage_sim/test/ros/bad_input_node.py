@@ -57,6 +57,11 @@ class TestBadInput(unittest.TestCase):
         self.assertEqual(proc.returncode, 2, proc.stderr)
         self.assertIn("~mode", proc.stderr)
 
+    def test_unknown_parameter_is_named(self) -> None:
+        proc = self._run_node("typo", "_wrold:=arena_4x4")
+        self.assertEqual(proc.returncode, 2, proc.stderr)
+        self.assertIn("unknown field(s) ['~wrold']", proc.stderr)
+
 
 if __name__ == "__main__":
     rostest.rosrun("tb_stage_sim", "bad_input", TestBadInput)
