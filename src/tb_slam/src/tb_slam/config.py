@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from tb_common.config import ConfigError, constraint, from_dict, non_negative, positive, unit_interval
-from tb_slam.grid import UNKNOWN_POLICIES
 
 
 @dataclass(frozen=True)
@@ -110,6 +109,9 @@ def slam_config(data: dict[str, Any] | None, source: str = "slam config") -> Sla
 
 
 MODES = ("mapping", "localization")
+# What the -1 (unknown) cells of a map become in the DWA's 0/1 grid (tb_slam.grid.binary); here, not in grid, so that
+# loading a config does not import the numba kernels.
+UNKNOWN_POLICIES = ("free", "occupied")
 
 
 def _finite_pose(value: Any) -> bool:

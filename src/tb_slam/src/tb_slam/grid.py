@@ -6,10 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tb_slam.config import UNKNOWN_POLICIES
 from tb_slam.kernels import HITS, VISITS
 
 UNKNOWN, FREE, OCCUPIED = -1, 0, 100
-UNKNOWN_POLICIES = ("free", "occupied")
 
 
 @dataclass(frozen=True)

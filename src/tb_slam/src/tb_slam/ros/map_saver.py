@@ -13,7 +13,8 @@ import rospy
 from nav_msgs.msg import OccupancyGrid
 
 from tb_common.ros.graph import node_alive
-from tb_slam.grid import UNKNOWN_POLICIES, binary
+from tb_slam.config import UNKNOWN_POLICIES
+from tb_slam.grid import binary
 from tb_slam.mapio import MapFileError, save_map
 from tb_slam.ros.msg_conversion import from_occupancy_grid
 
