@@ -1,10 +1,12 @@
 """slam_node's parameters: every shipped YAML loads through the node's config, the launch file sets only known
 parameters, and a wrong parameter is one error naming it."""
 
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+import yaml
 
 from tb_common.config import ConfigError, read_yaml
 from tb_slam.config import SlamConfig, SlamNodeConfig, slam_node_config
@@ -44,6 +46,27 @@ def test_slam_launch_sets_only_known_parameters():
     names.discard(None)  # a rosparam load without ns: ros.yaml, checked above
     fields = set(SlamNodeConfig.__dataclass_fields__)
     assert {n.split("/")[0] for n in names} <= fields
+
+
+def test_slam_launch_defaults_are_the_config_defaults():
+    """A launch arg's default is what the node would take without it: the two must not drift apart."""
+    root = ET.parse(PKG / "launch" / "slam.launch").getroot()
+    defaults = {a.get("name"): a.get("default") for a in root.iter("arg")}
+    default = SlamNodeConfig()
+    checked = []
+    for el in root.find("node"):
+        if el.tag not in ("param", "rosparam") or el.get("if") or el.get("unless"):
+            continue
+        name = el.get("name") or el.get("param")
+        value = el.get("value") if el.tag == "param" else el.text
+        arg = re.fullmatch(r"\s*\$\(arg (\w+)\)\s*", value or "")
+        if name is None or arg is None or defaults.get(arg[1]) is None:
+            continue
+        expected = getattr(default, name)
+        given = yaml.safe_load(defaults[arg[1]])
+        assert given == (list(expected) if isinstance(expected, tuple) else expected), name
+        checked.append(name)
+    assert {"mode", "seed", "base_frame", "unknown_cells", "initial_pose"} <= set(checked)
 
 
 def test_launch_values_as_the_parameter_server_gives_them():

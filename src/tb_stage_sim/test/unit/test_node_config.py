@@ -1,10 +1,12 @@
 """stage_sim_node's parameters: every shipped YAML loads through the node's config (the noise profiles over
 sim.yaml, as sim.launch loads them), every shipped world loads, and a wrong parameter is one error naming it."""
 
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+import yaml
 
 from tb_common.config import ConfigError, from_dict, merge, read_yaml
 from tb_stage_sim.config import SimConfig, SimNodeConfig, noise_profile
@@ -49,6 +51,23 @@ def test_sim_launch_sets_only_known_parameters():
     node = ET.parse(PKG / "launch" / "sim.launch").getroot().find("node")
     names = {el.get("name") or el.get("ns") for el in node if el.tag in ("param", "rosparam")}
     assert {n.split("/")[0] for n in names} <= set(SimNodeConfig.__dataclass_fields__)
+
+
+def test_sim_launch_defaults_are_the_config_defaults():
+    """A launch arg's default is what the node would take without it: the two must not drift apart."""
+    root = ET.parse(PKG / "launch" / "sim.launch").getroot()
+    defaults = {a.get("name"): a.get("default") for a in root.iter("arg")}
+    checked = []
+    for el in root.find("node").iter("param"):
+        arg = re.fullmatch(r"\$\(arg (\w+)\)", el.get("value") or "")
+        if el.get("if") or el.get("unless") or arg is None or defaults.get(arg[1]) is None:
+            continue
+        expected = SimNodeConfig()
+        for part in el.get("name").split("/"):
+            expected = getattr(expected, part)
+        assert yaml.safe_load(defaults[arg[1]]) == expected, el.get("name")
+        checked.append(el.get("name"))
+    assert {"world", "mode", "sim/control_period", "sim/lidar/scan_time", "services"} <= set(checked)
 
 
 def test_launch_values_as_the_parameter_server_gives_them():
