@@ -99,6 +99,10 @@ def _recorded_bag(path, episodes=2, steps=12, assist=False):
                         header=header(t), start=types["geometry_msgs/msg/Pose2D"](x=o.x, y=o.y, theta=o.yaw),
                         horizon=1.7, v=np.array([0.2, 0.2, 0.1], dtype=np.float32),
                         w=np.array([-1.0, 0.0, 1.0], dtype=np.float32), admissible=np.array([True, True, False]),
+                            heading=np.array([0.2, 0.9, 0.5], dtype=np.float32),
+                            clearance=np.array([0.8, 0.6, 0.0], dtype=np.float32),
+                            velocity=np.array([0.9, 0.9, 0.5], dtype=np.float32),
+                            score=np.array([0.3, 1.0, 0.0], dtype=np.float32),
                         best=1, target=types["geometry_msgs/msg/Point"](x=1.0, y=0.0, z=0.0),
                     )  # fmt: skip
                     w.write(c["/dwa/candidates"], t, store.serialize_ros1(cands, "tb_msgs/msg/DwaCandidates"))

@@ -26,7 +26,7 @@ def test_partial_nested_dict():
         ({"lidar": {"noise_std": -1}}, r"field 'lidar.noise_std': expected >= 0"),
         ({"lidar": {"range_max": "far"}}, r"field 'lidar.range_max': expected a finite number"),
         ({"odom_noise": {"slip": 1}}, r"unknown field\(s\) \['odom_noise.slip'\]"),
-        ({"lidar": 3}, r"field 'lidar.': expected a mapping"),
+        ({"lidar": 3}, r"field 'lidar': expected a mapping"),
     ],
 )
 def test_bad_values_name_the_field(data, message):
