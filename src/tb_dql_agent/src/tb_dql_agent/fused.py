@@ -32,7 +32,7 @@ def supports(network: QNetwork, optimizer: torch.optim.Optimizer) -> bool:
 
 
 def _layers(network: QNetwork) -> list[nn.Linear]:
-    return [network.body[0], network.body[2], network.head]
+    return [network.input_layer, network.hidden_layer, network.head]
 
 
 def _views(layers: list[nn.Linear]) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -62,7 +62,7 @@ class FusedUpdate:
         self.params = [t for layer in _layers(q) for t in (layer.weight, layer.bias)]
         self.optimizer = optimizer
         self.gamma, self.huber, self.double_dqn = gamma, loss == "huber", double_dqn
-        self.keep = 1.0 - q.body[4].p
+        self.keep = 1.0 - q.dropout.p
         self._mask: torch.Tensor | None = None
         self.refresh()
 

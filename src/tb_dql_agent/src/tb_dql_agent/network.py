@@ -19,6 +19,20 @@ class QNetwork(nn.Module):
         else:
             self.head = nn.Linear(hidden, n_actions)
 
+    # By name for the code that reads the layers (fused.py); `body` stays a Sequential so that checkpoints keep
+    # their state_dict keys (body.0.weight, body.2.weight).
+    @property
+    def input_layer(self) -> nn.Linear:
+        return self.body[0]
+
+    @property
+    def hidden_layer(self) -> nn.Linear:
+        return self.body[2]
+
+    @property
+    def dropout(self) -> nn.Dropout:
+        return self.body[4]
+
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         h = self.body(obs)
         if not self.dueling:

@@ -11,8 +11,21 @@ def test_network_is_fig2():
     net = QNetwork(364, 5)
     layers = [type(m).__name__ for m in net.body] + ["Linear"]
     assert layers == ["Linear", "ReLU", "Linear", "ReLU", "Dropout", "Linear"]
-    assert net.body[0].in_features == 364 and net.head.out_features == 5 and net.body[4].p == 0.2
+    assert net.input_layer.in_features == 364 and net.head.out_features == 5 and net.dropout.p == 0.2
     assert net(torch.zeros(3, 364)).shape == (3, 5)
+
+
+def test_layer_names_keep_the_checkpoint_keys():
+    net = QNetwork(364, 5)
+    assert list(net.state_dict()) == [
+        "body.0.weight",
+        "body.0.bias",
+        "body.2.weight",
+        "body.2.bias",
+        "head.weight",
+        "head.bias",
+    ]
+    assert net.hidden_layer is net.body[2] and net.hidden_layer.out_features == 64
 
 
 def test_acting_is_deterministic_in_eval_mode():
