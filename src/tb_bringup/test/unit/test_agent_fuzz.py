@@ -14,7 +14,7 @@ from tb_common.config import ConfigError
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import TrainConfig, default_config_path, load_config
 from tb_dql_agent.metrics import FIELDS
-from tb_dql_agent.observation import ScanError, sanitize_ranges
+from tb_dql_agent.observation import ObservationError, sanitize_ranges
 from tb_dql_agent.trainer import train
 
 values = st.recursive(
@@ -139,7 +139,7 @@ def test_random_bytes_as_a_bag(tmp_path_factory, blob):
 def test_any_scan_ranges_become_an_observation_or_a_scan_error(ranges, range_max):
     try:
         r = sanitize_ranges(np.array(ranges, dtype=np.float32), range_max, 24)
-    except ScanError as exc:
+    except ObservationError as exc:
         assert "expected 24 ranges" in str(exc)
         return
     assert r.shape == (24,) and np.all(np.isfinite(r)) and np.all((r > 0) & (r <= np.float32(range_max)))

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 
-class ScanError(ValueError):
+class ObservationError(ValueError):
     """A scan that cannot be turned into a state (wrong beam count)."""
 
 
@@ -15,7 +15,7 @@ def sanitize_ranges(ranges: np.ndarray, range_max: float, beams: int, source: st
     """No return (0.0, inf, NaN) and anything beyond range_max become range_max, as the LDS-01 sees nothing there."""
     r = np.asarray(ranges, dtype=np.float32)
     if r.shape != (beams,):
-        raise ScanError(f"{source}: expected {beams} ranges, got {r.shape[0] if r.ndim == 1 else r.shape}")
+        raise ObservationError(f"{source}: expected {beams} ranges, got {r.shape[0] if r.ndim == 1 else r.shape}")
     bad = ~np.isfinite(r) | (r <= 0.0) | (r > range_max)
     return np.where(bad, np.float32(range_max), r)
 

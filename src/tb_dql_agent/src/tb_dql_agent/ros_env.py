@@ -23,7 +23,7 @@ from tb_common.ros.tf import TF_ERRORS, corrected_pose, lookup_wall, odometry_po
 from tb_common.stamps import Order
 from tb_dql_agent.actions import command
 from tb_dql_agent.env import EpisodeInterruptedError, StepResult
-from tb_dql_agent.observation import ScanError
+from tb_dql_agent.observation import ObservationError
 from tb_msgs.msg import ArbiterState, Collision
 from tb_msgs.srv import SetGoal
 
@@ -193,7 +193,7 @@ class RosEnv:
         self._last_stamp = t
         ranges = np.asarray(scan.ranges, dtype=np.float32)
         if ranges.shape != (self.beams,):
-            raise ScanError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
+            raise ObservationError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
         if self.pose_frame:
             return ranges, self._tf_pose(odom), collided
         return ranges, odometry_pose(odom), collided

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from tb_dql_agent.observation import ScanError, build_state, heading_to, sanitize_ranges
+from tb_dql_agent.observation import ObservationError, build_state, heading_to, sanitize_ranges
 
 
 def test_sanitize_no_returns_to_range_max():
@@ -12,7 +12,7 @@ def test_sanitize_no_returns_to_range_max():
 
 
 def test_wrong_beam_count_names_expected_and_got():
-    with pytest.raises(ScanError, match="/scan: expected 360 ranges, got 359"):
+    with pytest.raises(ObservationError, match="/scan: expected 360 ranges, got 359"):
         sanitize_ranges(np.ones(359), 3.5, 360)
 
 
