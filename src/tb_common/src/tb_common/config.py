@@ -111,6 +111,8 @@ def _coerce(value: Any, default: Any, fname: str, source: str) -> Any:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{source}: field '{fname}': expected an integer, got {value!r}")
         return value
+    if kind is tuple and isinstance(value, list):  # YAML and ROS parameters have lists, a frozen config tuples
+        return tuple(value)
     if not isinstance(value, kind):
         raise ConfigError(f"{source}: field '{fname}': expected {kind.__name__}, got {value!r}")
     return value
