@@ -1,4 +1,4 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["tb_dql_agent"], package_dir={"": "src"}))
+setup(**generate_distutils_setup(packages=["tb_dql_agent", "tb_dql_agent.ros"], package_dir={"": "src"}))

@@ -1,4 +1,5 @@
-# dql_agent node parameters on a real TurtleBot3 (robot.launch): nothing here needs a simulator service.
+# dql_agent node parameters on a real TurtleBot3 (robot.launch): nothing here needs a simulator service. Every key is
+# a field of tb_dql_agent.ros.config.AgentNodeConfig (defaults and checks there).
 reset_service: ""          # no teleport: the DWA's drive-home action is the only reset
 collision_topic: ""        # no contact sensor: a collision is the closest scan return < task.collision_distance
 set_goal_service: ""       # goals go out on /goal only

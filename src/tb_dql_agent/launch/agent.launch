@@ -18,31 +18,33 @@
   <arg name="respawn" default="false" doc="restart the agent if it dies (with resume:=true it continues the run)"/>
   <arg name="goal_source" default="world" doc="world (the simulated world's free space), list (~goals) or map (/map)"/>
   <arg name="params" default="" doc="YAML of further node parameters (config/robot.yaml on a robot)"/>
-  <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
+  <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}; method, seed, episodes, world and assisted_replay go over it"/>
 
+  <!-- The node's parameters are tb_dql_agent.ros.config.AgentNodeConfig (an unknown one is fatal, so a namespace
+       left from an earlier launch on the same master is cleared). The training is one file, ~config, and one
+       mapping merged over it, ~overrides, whose sections are TrainConfig's: the arguments below fill it. -->
   <!-- roslaunch refuses required with respawn: a respawned agent is never required -->
-  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen"
+  <node pkg="tb_dql_agent" type="dql_agent_node" name="dql_agent" output="screen" clear_params="true"
         required="$(eval str(arg('required')).lower() == 'true' and str(arg('respawn')).lower() != 'true')"
         respawn="$(arg respawn)" respawn_delay="1">
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
     <param name="config" value="$(arg config)"/>
-    <param name="method" value="$(arg method)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="episodes" value="$(arg episodes)"/>
-    <param name="world" value="$(arg world)"/>
+    <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
+    <param name="overrides/run/seed" value="$(arg seed)"/>
+    <param name="overrides/run/episodes" value="$(arg episodes)"/>
+    <param name="overrides/run/world" value="$(arg world)"/>
+    <param name="overrides/exploration/method" value="$(arg method)"/>
+    <param name="overrides/learner/assisted_replay" value="$(arg assisted_replay)"/>
     <param name="out" value="$(arg out)"/>
     <param name="resume" value="$(arg resume)"/>
     <param name="evaluate" value="$(arg evaluate)"/>
     <param name="init_from" value="$(arg init_from)"/>
     <param name="reset" value="$(arg reset)"/>
     <param name="pose_frame" value="$(arg pose_frame)"/>
-    <param name="goal_frame" value="$(eval arg('pose_frame') or 'odom')"/>
     <param name="arbiter_state_topic" value="$(arg arbiter_state_topic)"/>
     <param name="goal_source" value="$(arg goal_source)"/>
     <!-- A respawned agent that finds its run complete must not exit (roslaunch would start it again). -->
     <param name="on_done" value="$(eval 'wait' if str(arg('respawn')).lower() == 'true' else 'exit')"/>
-    <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
-    <rosparam param="overrides/learner/assisted_replay" subst_value="true">$(arg assisted_replay)</rosparam>
   </node>
 </launch>

@@ -28,14 +28,9 @@ class TestRosMatchesInProcess(unittest.TestCase):
             ros_rows = list(csv.DictReader(f))
         self.assertEqual(len(ros_rows), EPISODES)
 
-        config = load_config(
-            rospy.get_param("/dql_agent/config"),
-            {
-                "run": {"seed": 3, "episodes": EPISODES, "world": "arena_4x4"},
-                "exploration": {"method": "dynamic"},
-                **rospy.get_param("/dql_agent/overrides"),
-            },
-        )
+        # the agent's training config: its file and the one mapping over it (the launch arguments are in it)
+        config = load_config(rospy.get_param("/dql_agent/config"), rospy.get_param("/dql_agent/overrides"))
+        self.assertEqual((config.run.seed, config.run.episodes, config.exploration.method), (3, EPISODES, "dynamic"))
 
         sim_config = load_sim_config(default_sim_config_path())
         trainer = build(config, sim_config)

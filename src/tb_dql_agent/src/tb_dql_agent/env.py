@@ -1,5 +1,5 @@
 """What the training loop drives: the Env protocol and one step's result. The simulator (tb_bringup.sim_env) and
-the ROS graph (tb_dql_agent.ros_env) implement it; nothing here knows either."""
+the ROS graph (tb_dql_agent.ros.env) implement it; nothing here knows either."""
 
 from __future__ import annotations
 
