@@ -30,6 +30,7 @@
   <exec_depend>python3-torch</exec_depend>
   <exec_depend>python3-pil</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rosbash</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
