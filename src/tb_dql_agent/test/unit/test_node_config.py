@@ -79,5 +79,7 @@ def test_the_training_is_the_file_plus_the_overrides_mapping(tmp_path):
 
 def test_a_bad_override_names_its_field():
     node = node_config({"out": "o", "overrides": {"run": {"seeds": 4}}})
-    with pytest.raises(ConfigError, match=r"unknown field\(s\) \['run.seeds'\]"):
+    with pytest.raises(
+        ConfigError, match=r"unknown field\(s\) \['run.seeds'\].* \(~overrides: \{'run': \{'seeds': 4\}\}\)"
+    ):
         node.train_config()

@@ -64,7 +64,13 @@ class AgentNodeConfig:
         return self.goal_frame or self.pose_frame or "odom"
 
     def train_config(self) -> TrainConfig:
-        return load_config(self.config or default_config_path(), self.overrides)
+        try:
+            return load_config(self.config or default_config_path(), self.overrides)
+        except ConfigError as exc:
+            if not self.overrides:
+                raise
+            # the message names the file; the field may have come from the mapping
+            raise ConfigError(f"{exc} (~overrides: {self.overrides})") from None
 
 
 def node_config(params: dict[str, Any] | None, source: str = "~") -> AgentNodeConfig:
