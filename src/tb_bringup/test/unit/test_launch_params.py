@@ -3,6 +3,8 @@ one is an AgentNodeConfig field, and the launch arguments land in the one overri
 
 import contextlib
 import io
+import re
+import shlex
 from pathlib import Path
 
 import roslaunch.config
@@ -77,3 +79,23 @@ def test_every_rostest_gives_the_agent_parameters_it_accepts():
             node_config(params, test.name).train_config()
             checked.append(test.name)
     assert len(checked) >= 7, checked
+
+
+def documented_commands() -> list[tuple[str, list[str]]]:
+    """`roslaunch tb_bringup <train|robot|assist>.launch arg:=value ...` as README.md and docs/*.md show them."""
+    root = BRINGUP.parents[1]
+    found = []
+    for doc in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
+        text = doc.read_text().replace("\\\n", " ")
+        for launch, rest in re.findall(r"roslaunch tb_bringup (train|robot|assist)\.launch([^`|#\n]*)", text):
+            args = [a.replace("$HOME", "/home/user").replace("$PWD", "/work") for a in shlex.split(rest)]
+            if not any("…" in a for a in args):
+                found.append((f"{launch}.launch", args))
+    return found
+
+
+def test_the_documented_launch_commands_give_the_agent_a_valid_config():
+    commands = documented_commands()
+    assert len(commands) >= 8, commands
+    for launch, args in commands:
+        node_config(agent_params(BRINGUP / "launch" / launch, *args), f"{launch} {' '.join(args)}").train_config()
