@@ -23,7 +23,7 @@ def main() -> int:
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{PORT}")
     t0 = time.perf_counter()
     proc = subprocess.run(
-        ["roslaunch", "-p", str(PORT), "tb_dql_agent", "train.launch", f"episodes:={args.episodes}", f"out:={out}"],
+        ["roslaunch", "-p", str(PORT), "tb_bringup", "train.launch", f"episodes:={args.episodes}", f"out:={out}"],
         env=env,
         capture_output=True,
         text=True,

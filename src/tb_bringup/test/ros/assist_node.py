@@ -46,4 +46,4 @@ class TestAssist(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dwa_assist", "assist", TestAssist)
+    rostest.rosrun("tb_bringup", "assist", TestAssist)

@@ -120,4 +120,4 @@ class TestFaults(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dql_agent", "faults", TestFaults)
+    rostest.rosrun("tb_bringup", "faults", TestFaults)

@@ -60,4 +60,4 @@ class TestKillResume(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dql_agent", "kill_resume", TestKillResume)
+    rostest.rosrun("tb_bringup", "kill_resume", TestKillResume)

@@ -27,4 +27,4 @@ class TestLocalization(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_slam", "localization", TestLocalization)
+    rostest.rosrun("tb_bringup", "localization", TestLocalization)

@@ -103,4 +103,4 @@ class TestMapping(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_slam", "mapping", TestMapping)
+    rostest.rosrun("tb_bringup", "mapping", TestMapping)

@@ -48,4 +48,4 @@ class TestRecordFullDisk(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dql_agent", "record_full_disk", TestRecordFullDisk)
+    rostest.rosrun("tb_bringup", "record_full_disk", TestRecordFullDisk)

@@ -66,4 +66,4 @@ class TestRecord(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dql_agent", "record", TestRecord)
+    rostest.rosrun("tb_bringup", "record", TestRecord)

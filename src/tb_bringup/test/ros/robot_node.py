@@ -70,4 +70,4 @@ class TestRobotLaunch(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("tb_dql_agent", "robot_launch", TestRobotLaunch)
+    rostest.rosrun("tb_bringup", "robot_launch", TestRobotLaunch)
