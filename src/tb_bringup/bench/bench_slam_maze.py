@@ -26,7 +26,7 @@ def main() -> None:
     parser.add_argument("--occ-thresh", type=float, help="override slam occ_thresh")
     args = parser.parse_args()
     world = load_world("maze_physical")
-    sim_config = noise_profile("realistic")
+    sim_config = noise_profile("stress")
     truth, (ox, oy) = rasterize(world, 0.05)
     core, _ = rasterize(world, 0.05, core=0.5)
     spec = GridSpec(ox, oy, 0.05, truth.shape[1], truth.shape[0])

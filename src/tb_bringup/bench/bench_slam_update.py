@@ -22,7 +22,7 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=200)
     args = parser.parse_args()
     world = load_world("maze_physical")
-    sim_config = noise_profile("realistic")
+    sim_config = noise_profile("stress")
     lidar = sim_config.lidar
     # Every scan is an update, so each timed call is a full one; the default TB3 bounds (20 x 20 m, 400 x 400).
     config = dataclasses.replace(

@@ -141,7 +141,7 @@ def main() -> int:
             "tb_dwa_assist",
             "assist.launch",
             "world:=maze_physical",
-            "noise:=realistic",
+            "noise:=stress",
             "map_source:=slam",
             f"seed:={args.seed}",
             f"episodes:={args.episodes}",

@@ -2,7 +2,7 @@
   <!-- Build a map in simulation: the simulator with odometry and LiDAR noise, SLAM, and a scripted explorer.
        Save the result with: rosrun tb_slam map_saver -f ~/maze -->
   <arg name="world" default="maze_physical"/>
-  <arg name="noise" default="realistic" doc="none | realistic (LDS-01 range noise, wheel slip)"/>
+  <arg name="noise" default="stress" doc="none | gazebo | lds01 | stress (LiDAR range noise, wheel slip; docs/method.md)"/>
   <arg name="seed" default="0"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
   <arg name="tour" default="maze_loop" doc="scripted exploration path (tb_stage_sim/driver.py TOURS)"/>

@@ -5,7 +5,7 @@
   <arg name="episodes" default="818"/>
   <arg name="world" default="arena_4x4"/>
   <arg name="mode" default="lockstep" doc="simulator timing: lockstep or realtime"/>
-  <arg name="noise" default="none" doc="simulator noise profile: none or realistic"/>
+  <arg name="noise" default="none" doc="simulator noise profile: none, gazebo, lds01 or stress (docs/method.md)"/>
   <arg name="config" default="$(find tb_dql_agent)/config/train.yaml"/>
   <arg name="out" default="$(env PWD)/runs/ros_$(arg method)_s$(arg seed)" doc="metrics.csv and checkpoint.pt"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>

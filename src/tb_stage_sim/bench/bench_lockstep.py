@@ -18,7 +18,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--world", default="maze_physical")
-    parser.add_argument("--noise", default="realistic")
+    parser.add_argument("--noise", default="stress")
     args = parser.parse_args()
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{PORT}"
     launch = subprocess.Popen(

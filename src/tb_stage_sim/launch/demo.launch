@@ -1,7 +1,7 @@
 <launch>
   <!-- Headless demo: a scripted robot tours maze_physical in lockstep; world, trajectory and last scan go to a PNG. -->
   <arg name="world" default="maze_physical"/>
-  <arg name="noise" default="realistic"/>
+  <arg name="noise" default="stress"/>
   <arg name="seed" default="0"/>
   <arg name="out" default="$(env PWD)/out/demo_maze.png" doc="PNG written when the tour ends"/>
   <include file="$(find tb_stage_sim)/launch/sim.launch">

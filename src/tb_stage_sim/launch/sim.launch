@@ -3,7 +3,7 @@
   <arg name="world" default="maze_physical" doc="shipped world name (arena_4x4, maze_physical) or path to a world YAML"/>
   <arg name="mode" default="lockstep" doc="lockstep: one control period per /cmd_vel; realtime: wall clock x real_time_factor"/>
   <arg name="seed" default="0" doc="seed of the simulator's single RNG (noise)"/>
-  <arg name="noise" default="none" doc="sensor/odometry noise profile: none or realistic (config/noise_*.yaml)"/>
+  <arg name="noise" default="none" doc="sensor/odometry noise profile: none, gazebo, lds01 or stress (config/noise_*.yaml; realistic is stress)"/>
   <arg name="no_return" default="" doc="override the no-return value of /scan: inf or zero (empty: from the profile)"/>
   <arg name="real_time_factor" default="1.0" doc="realtime mode: sim seconds per wall second"/>
   <arg name="clock_rate" default="100.0" doc="realtime mode: /clock ticks per sim second"/>

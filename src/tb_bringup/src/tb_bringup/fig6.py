@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         help="saved: map built first, then localization (default); slam: live SLAM; world: ground-truth raster",
     )
     p.add_argument("--map", help="an existing map YAML for --map-source saved (default: build OUT/map/maze.yaml)")
-    p.add_argument("--noise", default="realistic", choices=("none", "realistic"))
+    p.add_argument("--noise", default="stress", choices=("none", "gazebo", "lds01", "stress", "realistic"))
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (each is a whole ROS graph)")
     p.add_argument("--port", type=int, default=11411, help="first ROS master port; job k uses port + k")
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="wall seconds per run")

@@ -20,5 +20,5 @@ def maze():
 
 
 @pytest.fixture(scope="session")
-def realistic():
-    return noise_profile("realistic")
+def stress():
+    return noise_profile("stress")

@@ -24,8 +24,8 @@ def _truth(world):
 
 
 @pytest.fixture(scope="module")
-def loop_run(maze, realistic):
-    return run_tour(maze, MAZE_LOOP, CONFIG, realistic, seed=3)
+def loop_run(maze, stress):
+    return run_tour(maze, MAZE_LOOP, CONFIG, stress, seed=3)
 
 
 def test_slam_corrects_odometry_drift_in_the_maze(loop_run):
@@ -47,9 +47,9 @@ def test_the_map_matches_the_worlds_raster(maze, loop_run):
     assert score.wall_gaps < 0.01
 
 
-def test_updates_follow_the_gating_and_resample_only_when_needed(maze, realistic):
+def test_updates_follow_the_gating_and_resample_only_when_needed(maze, stress):
     config = dataclasses.replace(CONFIG, temporal_update=-1.0, linear_update=0.3, angular_update=10.0)
-    run = run_tour(maze, MAZE_TOUR, config, realistic, seed=0)
+    run = run_tour(maze, MAZE_TOUR, config, stress, seed=0)
     travelled = np.sum(np.hypot(*np.diff(run.odom[:, :2], axis=0).T))
     # one update per 0.3 m of odometry (plus the first scan)
     assert abs(run.slam.updates - 1 - travelled / 0.3) <= 2

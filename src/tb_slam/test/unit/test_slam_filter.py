@@ -20,10 +20,10 @@ def _truth(world):
     return truth, core, GridSpec(ox, oy, 0.05, truth.shape[1], truth.shape[0])
 
 
-def test_localization_on_a_saved_map_tracks_the_robot(maze, realistic):
+def test_localization_on_a_saved_map_tracks_the_robot(maze, stress):
     truth, _, spec = _truth(maze)
-    sim = Simulator(maze, realistic, seed=2)
-    lidar = realistic.lidar
+    sim = Simulator(maze, stress, seed=2)
+    lidar = stress.lidar
     start = (0.05, -0.04, 0.05)  # a wrong initial guess, as a user's would be
     slam = GridSlam(
         dataclasses.replace(CONFIG, initial_spread_xy=0.05, initial_spread_yaw=0.05),

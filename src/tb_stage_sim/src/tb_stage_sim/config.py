@@ -22,9 +22,11 @@ class LidarConfig:
     mount_y: float = burger.SCAN_Y
     mount_z: float = burger.BASE_LINK_Z + burger.SCAN_Z
     base_link_z: float = burger.BASE_LINK_Z
-    # Gaussian range noise: sigma = noise_std + noise_rel * range (LDS-01 datasheet: ~0.015 m near, 5 % far).
+    # Gaussian range noise. noise_split 0: sigma = noise_std + noise_rel * range; noise_split > 0 (a datasheet's two
+    # bands): sigma = noise_std below noise_split metres, noise_rel * range from it on. Profiles: config/noise_*.yaml.
     noise_std: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
     noise_rel: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
+    noise_split: float = field(default=0.0, metadata=constraint(non_negative, ">= 0 (m)"))
     # Value for beams without a valid return: "inf" (REP 117) or "zero" (what hls_lfcd_lds_driver publishes).
     no_return: str = field(default="inf", metadata=constraint(lambda s: s in ("inf", "zero"), "'inf' or 'zero'"))
     scan_time: float = field(default=0.2, metadata=constraint(positive, "> 0"))

@@ -58,6 +58,10 @@ class Lidar:
         hit = np.isfinite(ranges)
         measured = np.where(hit, ranges, 0.0)
         if cfg.noise_std > 0 or cfg.noise_rel > 0:
-            measured += rng.standard_normal(cfg.beams) * (cfg.noise_std + cfg.noise_rel * measured)
+            if cfg.noise_split > 0:
+                sigma = np.where(measured < cfg.noise_split, cfg.noise_std, cfg.noise_rel * measured)
+            else:
+                sigma = cfg.noise_std + cfg.noise_rel * measured
+            measured += rng.standard_normal(cfg.beams) * sigma
         valid = hit & (measured >= cfg.range_min) & (measured <= cfg.range_max)
         return np.where(valid, measured, self.no_return_value).astype(np.float32)

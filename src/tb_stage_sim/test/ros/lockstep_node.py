@@ -51,7 +51,7 @@ class TestLockstep(unittest.TestCase):
         self.assertAlmostEqual(scan.range_max, 3.5, places=6)
         self.assertAlmostEqual(scan.scan_time, 0.2, places=6)
         self.assertAlmostEqual(scan.time_increment, 0.2 / 360, places=7)
-        # 'realistic' noise profile: the real driver's 0.0 for no return; everything else inside the sensor range.
+        # 'stress' noise profile: the real driver's 0.0 for no return; everything else inside the sensor range.
         valid = [r for r in scan.ranges if r != 0.0]
         self.assertGreater(len(valid), 300)
         self.assertTrue(all(0.12 <= r <= 3.5 for r in valid))

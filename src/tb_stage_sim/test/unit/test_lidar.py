@@ -69,3 +69,29 @@ def test_odometry_noise_drifts_from_truth(arena):
     assert drift > 0.01
     sim.reset()
     assert sim.odom_pose == Pose2D(0.0, 0.0, 0.0)
+
+
+def _spread(config: SimConfig, wall_x: float, scans: int = 400) -> float:
+    """The standard deviation of the beam straight at a wall `wall_x` metres from the LiDAR."""
+    world = make_world(walls=[[wall_x - 0.032, -1.9, wall_x - 0.032, 1.9]], spawn=[0.0, 0.0, 0.0])
+    sim = Simulator(world, config, seed=4)
+    return float(np.std([sim.scan()[0] for _ in range(scans)]))
+
+
+@pytest.mark.parametrize(
+    ("profile", "near", "far"),
+    [("gazebo", 0.01, 0.01), ("lds01", 0.005, 0.0175 * 1.5), ("stress", 0.015 + 0.01 * 0.3, 0.015 + 0.01 * 1.5)],
+)
+def test_noise_profiles_have_the_sigma_their_sources_give(profile, near, far):
+    from tb_stage_sim.config import noise_profile
+
+    config = noise_profile(profile)
+    assert _spread(config, 0.3) == pytest.approx(near, rel=0.12)
+    assert _spread(config, 1.5) == pytest.approx(far, rel=0.12)
+
+
+def test_realistic_is_the_old_name_of_stress():
+    from tb_stage_sim.config import noise_profile, noise_profiles
+
+    assert {"none", "gazebo", "lds01", "stress", "realistic"} <= set(noise_profiles())
+    assert noise_profile("realistic") == noise_profile("stress")
