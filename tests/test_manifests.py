@@ -212,3 +212,15 @@ def _required(package: str) -> bool:
     """Packages every Debian system has (Priority: required), e.g. util-linux for prlimit."""
     out = subprocess.run(["dpkg-query", "-W", "-f=${Priority}", package], capture_output=True, text=True).stdout
     return out.strip() == "required"
+
+
+def test_the_package_graph_in_architecture_md_is_the_manifests_graph():
+    text = (ROOT / "docs/architecture.md").read_text()
+    block = text.split("<!-- package graph -->", 1)[1].split("```text", 1)[1].split("```", 1)[0]
+    documented = {}
+    for line in block.strip().splitlines():
+        name, _, deps = line.partition("→")
+        documented[name.strip()] = {d.strip() for d in deps.split(",") if d.strip()}
+    ours = {pkg.name for pkg in PACKAGES}
+    actual = {pkg.name: manifest(pkg)["run"] & ours for pkg in PACKAGES}
+    assert documented == actual
