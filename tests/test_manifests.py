@@ -37,6 +37,8 @@ PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin"}
 OPTIONAL_AT_RUN_TIME = {("tb_dql_agent", "tb_stage_sim"): "~goal_source: world (the simulated world's free space)"}
 # The C++ headers' directories that name their ROS package.
 NOT_ROS_HEADERS = {"gtest", "Eigen", "boost"}
+# Header-only libraries: needed to build, not to run.
+HEADER_ONLY = {"pybind11": "pybind11-dev"}
 
 
 def manifest(pkg: Path) -> dict[str, set[str]]:
@@ -119,7 +121,10 @@ def test_package_xml_declares_what_the_code_imports_and_launches(pkg):
             if dep != pkg.name and dep not in declared["run"] and (pkg.name, dep) not in OPTIONAL_AT_RUN_TIME:
                 missing.append(f"{f.relative_to(ROOT)} imports {dep} (exec_depend)")
     for dep in cpp_packages(pkg, test=False):
-        if dep not in declared["build"] or dep not in declared["run"]:
+        if dep in HEADER_ONLY:
+            if HEADER_ONLY[dep] not in declared["build"]:
+                missing.append(f"{pkg.name}'s C++ includes {dep} (build_depend {HEADER_ONLY[dep]})")
+        elif dep not in declared["build"] or dep not in declared["run"]:
             missing.append(f"{pkg.name}'s C++ includes {dep} (depend)")
     for dep in launched_packages(pkg, "launch"):
         if dep not in declared["run"]:

@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS roscpp actionlib geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
   tf2_geometry_msgs tf2_msgs tb_msgs)
 
+catkin_python_setup()
 catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 
 # The planner core: plain C++17, no ROS headers.
@@ -27,6 +28,13 @@ add_dependencies(dwa_arbiter ${catkin_EXPORTED_TARGETS})
 install(TARGETS dwa_arbiter tb_dwa_core RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# The same core for Python (tb_dwa_assist._core): in-process runs compose it with the simulator and the agent.
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(_core src/python_bindings.cpp)
+target_link_libraries(_core PRIVATE tb_dwa_core)
+set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
 add_executable(bench_dwa bench/bench_dwa.cpp)
 target_link_libraries(bench_dwa tb_dwa_core)

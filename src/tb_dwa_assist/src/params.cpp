@@ -52,7 +52,8 @@ const std::map<std::string, Real>& reals() {
     non_negative("sensor_clearance", [](ArbiterParams& p) -> double& { return p.dwa.footprint.sensor_radius; });
     positive("clearance_cap", [](ArbiterParams& p) -> double& { return p.dwa.clearance_cap; });
     non_negative("min_turn", [](ArbiterParams& p) -> double& { return p.dwa.min_turn; });
-    positive("takeover_distance", [](ArbiterParams& p) -> double& { return p.takeover_distance; });
+    // 0: the DWA never takes over (DQL alone; the arbiter still drives home)
+    non_negative("takeover_distance", [](ArbiterParams& p) -> double& { return p.takeover_distance; });
     non_negative("inflation", [](ArbiterParams& p) -> double& { return p.inflation; });
     positive("lookahead", [](ArbiterParams& p) -> double& { return p.lookahead; });
     non_negative("path_clearance", [](ArbiterParams& p) -> double& { return p.path_clearance; });

@@ -51,7 +51,8 @@ TEST(Params, BadKeysTypesAndValuesNameTheKeyExpectedAndGot) {
   EXPECT_NE(errorOf("takover_distance", 0.17).find("unknown parameter 'takover_distance'"), std::string::npos);
   const std::string negative = errorOf("takeover_distance", -0.1);
   EXPECT_NE(negative.find("'takeover_distance'"), std::string::npos) << negative;
-  EXPECT_NE(negative.find("> 0"), std::string::npos) << negative;
+  EXPECT_NE(negative.find(">= 0"), std::string::npos) << negative;
+  EXPECT_EQ(errorOf("takeover_distance", 0.0), "");  // 0: DQL alone, the arbiter only drives home
   EXPECT_NE(negative.find("-0.1"), std::string::npos) << negative;
   EXPECT_NE(errorOf("c2", std::string("two")).find("got 'two'"), std::string::npos);
   EXPECT_NE(errorOf("v_samples", 2.5).find("an integer >= 1"), std::string::npos);

@@ -72,7 +72,7 @@ class TestArbiterBadInput(unittest.TestCase):
         cases = [
             ("_takover_distance:=0.1", ["unknown parameter 'takover_distance'"]),
             ("_c2:=two", ["parameter 'c2'", "expected a number >= 0", "got 'two'"]),
-            ("_takeover_distance:=-0.2", ["parameter 'takeover_distance'", "> 0", "-0.2"]),
+            ("_takeover_distance:=-0.2", ["parameter 'takeover_distance'", ">= 0", "-0.2"]),
             ("_v_samples:=2.5", ["parameter 'v_samples'", "an integer"]),
             ("_unknown_cells:=maybe", ["'free' or 'occupied'", "'maybe'"]),
         ]

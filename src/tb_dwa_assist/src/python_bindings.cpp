@@ -1,0 +1,223 @@
+// Python bindings of tb_dwa_core (module tb_dwa_assist._core): the arbiter's policy for in-process runs, the same
+// code the dwa_arbiter node runs. Arrays of the wrong shape, non-finite poses and non-finite scan fields are a
+// ValueError naming the argument, never a crash.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/params.hpp"
+
+namespace py = pybind11;
+namespace tb = tb_dwa_assist;
+
+namespace {
+
+[[noreturn]] void bad(const std::string& what) { throw py::value_error(what); }
+
+tb::Pose2D pose(const std::string& name, const std::tuple<double, double, double>& p) {
+  const auto [x, y, yaw] = p;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
+    bad(name + ": expected a finite (x, y, yaw), got (" + std::to_string(x) + ", " + std::to_string(y) + ", " +
+        std::to_string(yaw) + ")");
+  return {x, y, yaw};
+}
+
+tb::Point point(const std::string& name, const std::tuple<double, double>& p) {
+  const auto [x, y] = p;
+  if (!std::isfinite(x) || !std::isfinite(y))
+    bad(name + ": expected a finite (x, y), got (" + std::to_string(x) + ", " + std::to_string(y) + ")");
+  return {x, y};
+}
+
+void finite(const std::string& name, double v) {
+  if (!std::isfinite(v)) bad(name + ": expected a finite number, got " + std::to_string(v));
+}
+
+// A scan's ranges as a 1-D float32 array (kept alive by the caller for the call) and its layout.
+struct Scan {
+  py::array_t<float, py::array::c_style | py::array::forcecast> ranges;
+  tb::ScanView view;
+};
+
+Scan scan(const py::array& ranges, double angle_min, double angle_increment, double range_min, double range_max) {
+  Scan s{py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(ranges), {}};
+  if (!s.ranges || s.ranges.ndim() != 1 || s.ranges.shape(0) == 0)
+    bad("ranges: expected a non-empty 1-D array of ranges, got shape " +
+        std::string(py::str(py::getattr(ranges, "shape", py::none()))));
+  finite("angle_min", angle_min);
+  finite("angle_increment", angle_increment);
+  finite("range_min", range_min);
+  finite("range_max", range_max);
+  if (angle_increment == 0.0) bad("angle_increment: expected a non-zero number, got 0");
+  s.view.ranges = s.ranges.data();
+  s.view.count = static_cast<std::size_t>(s.ranges.shape(0));
+  s.view.angle_min = angle_min;
+  s.view.angle_increment = angle_increment;
+  s.view.range_min = range_min;
+  s.view.range_max = range_max;
+  return s;
+}
+
+tb::ParamValue paramValue(const std::string& key, const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (py::isinstance<py::int_>(v)) return v.cast<int>();
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  bad("parameter '" + key + "': expected a number, a boolean or a string, got " + std::string(py::repr(v)));
+}
+
+// {"planner": {"max_v": 0.55}, "c2": 2.0, ...} as config/dwa.yaml has it.
+void setParams(tb::ArbiterParams& p, const py::dict& d, const std::string& prefix) {
+  for (const auto& [k, v] : d) {
+    const std::string key = prefix + py::str(k).cast<std::string>();
+    if (py::isinstance<py::dict>(v))
+      setParams(p, v.cast<py::dict>(), key + "/");
+    else
+      tb::setParam(p, key, paramValue(key, v));
+  }
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "tb_dwa_core: the DWA arbiter's policy (takeover, assist controller, drive-home outcomes)";
+  // std::invalid_argument (bad parameters, grids) becomes ValueError.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<tb::ArbiterParams>(m, "ArbiterParams")
+      .def(py::init<>())
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            tb::ArbiterParams p;
+            setParams(p, d, "");
+            tb::validate(p);
+            return p;
+          },
+          py::arg("params"), "From config/dwa.yaml's mapping; unknown keys and bad values are a ValueError.")
+      .def_readonly("takeover_distance", &tb::ArbiterParams::takeover_distance)
+      .def_readonly("home_tolerance", &tb::ArbiterParams::home_tolerance)
+      .def_readonly("home_timeout", &tb::ArbiterParams::home_timeout)
+      .def_readonly("no_sensor_abort", &tb::ArbiterParams::no_sensor_abort)
+      .def_readonly("occupied_threshold", &tb::ArbiterParams::occupied_threshold)
+      .def_property_readonly(
+          "unknown_cells",
+          [](const tb::ArbiterParams& p) { return p.unknown_cells == tb::UnknownPolicy::kFree ? "free" : "occupied"; })
+      .def_property_readonly("period", [](const tb::ArbiterParams& p) { return p.dwa.period; });
+  m.def("param_names", &tb::paramNames);
+
+  m.def(
+      "closest_return",
+      [](const py::array& ranges, double range_min, double range_max) {
+        const Scan s = scan(ranges, 0.0, 1.0, range_min, range_max);
+        return tb::closestReturn(s.view);
+      },
+      py::arg("ranges"), py::arg("range_min"), py::arg("range_max"));
+
+  py::class_<tb::Takeover>(m, "Takeover")
+      .def(py::init<double>(), py::arg("distance"))
+      .def(
+          "update",
+          [](tb::Takeover& t, double closest) {
+            finite("closest", closest);
+            const auto d = t.update(closest);
+            return std::make_tuple(d.dwa, d.new_takeover);
+          },
+          py::arg("closest"), "(the DWA drives this step, a new takeover)")
+      .def("reset", &tb::Takeover::reset)
+      .def_property_readonly("takeovers", &tb::Takeover::takeovers)
+      .def_property_readonly("dwa_in_charge", &tb::Takeover::dwaInCharge);
+
+  py::class_<tb::AssistController>(m, "AssistController")
+      .def(py::init<const tb::ArbiterParams&>(), py::arg("params"))
+      .def(
+          "set_map",
+          [](tb::AssistController& c, const py::array& data, double resolution, std::tuple<double, double> origin,
+             int occupied_threshold, const std::string& unknown) {
+            auto grid = py::array_t<std::int8_t, py::array::c_style | py::array::forcecast>::ensure(data);
+            if (!grid || grid.ndim() != 2) bad("data: expected a 2-D (height, width) array of occupancy values");
+            if (unknown != "free" && unknown != "occupied")
+              bad("unknown: expected 'free' or 'occupied', got '" + unknown + "'");
+            const auto h = static_cast<int>(grid.shape(0)), w = static_cast<int>(grid.shape(1));
+            std::vector<std::int8_t> cells(grid.data(), grid.data() + grid.size());
+            c.setMap(
+                tb::Grid::fromOccupancy(w, h, resolution, point("origin", origin), cells, occupied_threshold,
+                                        unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied));
+          },
+          py::arg("data"), py::arg("resolution"), py::arg("origin"), py::arg("occupied_threshold") = 65,
+          py::arg("unknown") = "free", "An OccupancyGrid's cells (-1/0..100), row 0 at the origin's y.")
+      .def_property_readonly("has_map", &tb::AssistController::hasMap)
+      .def(
+          "reachable",
+          [](const tb::AssistController& c, std::tuple<double, double> from, std::tuple<double, double> to) {
+            return c.reachable(point("start", from), point("goal", to));
+          },
+          py::arg("start"), py::arg("goal"))
+      .def("reset_path", &tb::AssistController::resetPath)
+      .def("restart_progress", &tb::AssistController::restartProgress)
+      .def("reset", &tb::AssistController::reset)
+      .def(
+          "command",
+          [](tb::AssistController& c, std::tuple<double, double, double> robot, std::tuple<double, double> current,
+             const py::array& ranges, double angle_min, double angle_increment, double range_min, double range_max,
+             double now, std::tuple<double, double> target, bool has_goal, bool rotate_first) {
+            const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
+            tb::AssistInput in;
+            in.pose = pose("pose", robot);
+            const auto [v, w] = current;
+            finite("current.v", v);
+            finite("current.w", w);
+            in.current = {v, w};
+            in.scan = s.view;
+            finite("now", now);
+            in.now = now;
+            in.target = point("target", target);
+            in.has_goal = has_goal;
+            in.rotate_first = rotate_first;
+            const tb::AssistCommand out = c.command(in);
+            py::dict d;
+            d["v"] = out.cmd.v;
+            d["w"] = out.cmd.w;
+            d["mode"] = tb::modeName(out.mode);
+            d["steered"] = py::make_tuple(out.steered.x, out.steered.y);
+            d["no_path"] = out.no_path;
+            if (out.plan) {
+              py::list arcs;
+              for (const auto& a : out.plan->candidates)
+                arcs.append(
+                    py::make_tuple(a.vel.v, a.vel.w, a.admissible, a.heading, a.clearance, a.velocity, a.score));
+              d["arcs"] = arcs;
+              d["best"] = out.plan->found ? out.plan->best : -1;
+            }
+            return d;
+          },
+          py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
+          py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("target"), py::arg("has_goal") = true,
+          py::arg("rotate_first") = false,
+          "The DWA side's command: {v, w, mode (plan | recovery | rotate), steered, no_path, arcs, best}.");
+
+  m.def(
+      "judge_drive_home",
+      [](bool preempt_requested, bool time_jumped, bool fresh, double remaining, double since_fresh_wall,
+         double elapsed, double elapsed_wall, double tolerance, double timeout, double no_sensor_abort,
+         double wall_limit) {
+        tb::DriveHomeStatus s{preempt_requested, time_jumped, fresh,       remaining,
+                              since_fresh_wall,  elapsed,     elapsed_wall};
+        return std::string(tb::outcomeName(tb::judgeDriveHome(s, {tolerance, timeout, no_sensor_abort, wall_limit})));
+      },
+      py::kw_only(), py::arg("preempt_requested") = false, py::arg("time_jumped") = false, py::arg("fresh"),
+      py::arg("remaining"), py::arg("since_fresh_wall") = 0.0, py::arg("elapsed"), py::arg("elapsed_wall") = 0.0,
+      py::arg("tolerance"), py::arg("timeout"), py::arg("no_sensor_abort") = 10.0, py::arg("wall_limit") = 600.0,
+      "'' while the drive goes on, else its outcome (reached, timeout, no_sensors, preempted, time_jump).");
+}

@@ -1,0 +1,111 @@
+"""The Python view of tb_dwa_core: the arbiter's policy in-process, and bad arguments as ValueErrors."""
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+import tb_dwa_assist as dwa
+from tb_common.paths import share
+
+
+def wall_scan(d: float) -> np.ndarray:
+    """360 beams, a straight wall `d` metres ahead of the LiDAR."""
+    a = np.arange(360) * 2 * math.pi / 360
+    c = np.cos(a)
+    return np.where(c > 0.05, np.minimum(3.5, d / np.maximum(c, 1e-9)), 3.5).astype(np.float32)
+
+
+LAYOUT = {"angle_min": 0.0, "angle_increment": 2 * math.pi / 360, "range_min": 0.12, "range_max": 3.5}
+
+
+def test_params_from_the_shipped_yaml():
+    data = yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text())
+    p = dwa.ArbiterParams.from_dict(data)
+    assert p.takeover_distance == data["takeover_distance"]
+    assert p.unknown_cells == data["unknown_cells"]
+    assert "planner/max_v" in dwa.param_names()
+
+
+@pytest.mark.parametrize(
+    ("data", "words"),
+    [
+        ({"takover_distance": 0.17}, "unknown parameter 'takover_distance'"),
+        ({"planner": {"max_v": -1.0}}, "parameter 'planner/max_v': expected a number > 0, got -1"),
+        ({"c2": "two"}, "got 'two'"),
+        ({"v_samples": [1, 2]}, "parameter 'v_samples'"),
+    ],
+)
+def test_bad_params_are_value_errors_naming_the_key(data, words):
+    with pytest.raises(ValueError, match=words.replace("(", r"\(").replace(")", r"\)")):
+        dwa.ArbiterParams.from_dict(data)
+
+
+def test_takeover_counts_runs():
+    t = dwa.Takeover(0.17)
+    assert t.update(0.3) == (False, False)
+    assert t.update(0.16) == (True, True)
+    assert t.update(0.15) == (True, False)
+    assert t.update(0.2) == (False, False)
+    assert t.takeovers == 1
+
+
+def test_the_controller_in_process_matches_its_gtest_cases():
+    c = dwa.AssistController(dwa.ArbiterParams())
+    out = c.command((0.0, 0.0, 0.0), (0.0, 0.0), wall_scan(0.12), now=0.0, target=(2.0, 0.0), **LAYOUT)
+    assert out["mode"] == "recovery" and out["v"] < 0.0  # inside the LiDAR's clearance: back out
+    out = c.command((0.0, 0.0, 0.0), (0.0, 0.0), wall_scan(3.4), now=0.0, target=(1.0, 0.0), **LAYOUT)
+    assert out["mode"] == "plan" and out["v"] > 0.0 and out["best"] >= 0
+    v, w, admissible, heading, clearance, velocity, score = out["arcs"][out["best"]]
+    assert admissible and 0.0 <= heading <= 1.0 and score > 0.0
+    assert dwa.closest_return(wall_scan(0.5), 0.12, 3.5) == pytest.approx(0.5, abs=1e-6)
+
+
+def test_a_map_gives_global_paths():
+    grid = np.zeros((40, 60), dtype=np.int8)
+    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
+    c = dwa.AssistController(dwa.ArbiterParams())
+    c.set_map(grid, 0.05, (0.0, 0.0))
+    assert c.has_map
+    assert c.reachable((0.5, 1.0), (1.0, 1.0))
+    assert not c.reachable((0.5, 1.0), (2.5, 1.0))
+
+
+def test_drive_home_outcomes():
+    limits = {"tolerance": 0.1, "timeout": 120.0}
+    assert dwa.judge_drive_home(fresh=True, remaining=0.5, elapsed=3.0, **limits) == ""
+    assert dwa.judge_drive_home(fresh=True, remaining=0.05, elapsed=3.0, **limits) == "reached"
+    assert dwa.judge_drive_home(fresh=True, remaining=0.5, elapsed=121.0, **limits) == "timeout"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"pose": (math.nan, 0.0, 0.0)}, "pose: expected a finite"),
+        ({"ranges": np.zeros((2, 360), dtype=np.float32)}, "ranges: expected a non-empty 1-D array"),
+        ({"ranges": np.zeros(0, dtype=np.float32)}, "ranges: expected a non-empty 1-D array"),
+        ({"angle_increment": math.inf}, "angle_increment: expected a finite number"),
+        ({"angle_increment": 0.0}, "angle_increment: expected a non-zero number"),
+        ({"target": (0.0, math.inf)}, "target: expected a finite"),
+        ({"current": (math.nan, 0.0)}, "current.v: expected a finite"),
+    ],
+)
+def test_bad_arguments_are_value_errors_naming_the_argument(kwargs, words):
+    c = dwa.AssistController(dwa.ArbiterParams())
+    args = {"pose": (0.0, 0.0, 0.0), "current": (0.0, 0.0), "ranges": wall_scan(1.0), "now": 0.0,
+            "target": (1.0, 0.0), **LAYOUT}  # fmt: skip
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=words):
+        c.command(**args)
+
+
+def test_a_bad_map_is_a_value_error():
+    c = dwa.AssistController(dwa.ArbiterParams())
+    with pytest.raises(ValueError, match="data: expected a 2-D"):
+        c.set_map(np.zeros(10, dtype=np.int8), 0.05, (0.0, 0.0))
+    with pytest.raises(ValueError, match="resolution"):
+        c.set_map(np.zeros((4, 4), dtype=np.int8), 0.0, (0.0, 0.0))
+    with pytest.raises(ValueError, match="origin: expected a finite"):
+        c.set_map(np.zeros((4, 4), dtype=np.int8), 0.05, (math.nan, 0.0))
+    assert not c.has_map
