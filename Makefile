@@ -47,7 +47,7 @@ test-core:
 	@$(ENV) && python -m pytest -q
 
 bench: build
-	@$(ENV) && for b in src/*/bench/*.py; do echo "== $$b"; python $$b; done
+	@$(ENV) && for b in $(filter-out %/soak.py,$(wildcard src/*/bench/*.py)); do echo "== $$b"; python $$b; done
 	@echo "== bench_dwa" && $(ROOT)/devel/lib/tb_dwa_assist/bench_dwa
 
 clean:

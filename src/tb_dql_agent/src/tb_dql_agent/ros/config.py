@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tb_common import burger
 from tb_common.config import ConfigError, constraint, from_dict, positive, read_yaml
 from tb_dql_agent.config import TrainConfig, default_config_path, load_config
 
@@ -39,7 +40,7 @@ class AgentNodeConfig:
     goals: tuple = ()  # goal_source list: [[x, y], ...] in goal_frame
     goal_map: str = "/map"  # goal_source map: goals on this map's known free space
     goal_clearance: float = field(default=0.3, metadata=constraint(lambda x: x >= 0, ">= 0 (m)"))
-    robot_radius: float = field(default=0.105, metadata=constraint(positive, "> 0 (m)"))
+    robot_radius: float = field(default=burger.RADIUS, metadata=constraint(positive, "> 0 (m)"))
     map_timeout: float = field(default=60.0, metadata=constraint(positive, "> 0 (s)"))
     home: tuple = field(default=(0.0, 0.0), metadata=constraint(_is_point, "[x, y] (m)"))
 
