@@ -60,6 +60,19 @@ void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, tb:
 
 bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
 
+// A takeover's controller as the message names it.
+uint8_t controllerOf(tb::AssistMode mode) {
+  switch (mode) {
+    case tb::AssistMode::kRecovery:
+      return tb_msgs::ArbiterState::RECOVERY;
+    case tb::AssistMode::kRotate:
+      return tb_msgs::ArbiterState::ROTATE;
+    case tb::AssistMode::kPlan:
+      break;
+  }
+  return tb_msgs::ArbiterState::DWA;
+}
+
 // The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
 std::string outcomeConstant(tb::DriveHomeOutcome o) {
   using R = tb_msgs::DriveHomeResult;
@@ -240,22 +253,22 @@ class Arbiter {
     const double closest = tb::closestReturn(scanView());
     state.closest_obstacle = closest;
     if (!finite(dqn)) {
-      state.controller = "stop";
+      state.controller = tb_msgs::ArbiterState::STOP;
       state.reason = "non-finite DQN command";
       ROS_WARN_THROTTLE(2.0, "dwa_arbiter: non-finite /dql/cmd_vel refused");
     } else if (!answered || !sensorsFresh(&why) || !pose) {
-      state.controller = "stop";
+      state.controller = tb_msgs::ArbiterState::STOP;
       state.reason = answered ? why : "no new /scan and /odom within 0.5 s (wall) of the command";
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
     } else if (const tb::Takeover::Decision d = takeover_.update(closest); d.dwa) {
       if (d.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
       state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(p_.takeover_distance);
       const tb::AssistCommand c = assist(*pose, goal_ ? *goal_ : aheadOf(*pose), goal_.has_value(), false);
-      state.controller = c.mode == tb::AssistMode::kPlan ? "dwa" : tb::modeName(c.mode);
+      state.controller = controllerOf(c.mode);
       out = twist(c.cmd);
       ++dwa_steps_;
     } else {
-      state.controller = "dqn";
+      state.controller = tb_msgs::ArbiterState::DQN;
       out = dqn;
       ++dqn_steps_;
     }
@@ -434,7 +447,7 @@ class Arbiter {
       std::unique_lock<std::mutex> lock(mutex_);
       const ros::Time before = scan_ ? scan_->header.stamp : ros::Time();
       tb_msgs::ArbiterState state;
-      state.controller = "drive_home";
+      state.controller = tb_msgs::ArbiterState::DRIVE_HOME;
       state.reason = "waiting for a scan after the goal";
       publish(geometry_msgs::Twist(), state);
       answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
@@ -450,7 +463,7 @@ class Arbiter {
       std::unique_lock<std::mutex> lock(mutex_);
       if (scan_) used_scan_ = scan_->header.stamp;
       tb_msgs::ArbiterState state;
-      state.controller = "drive_home";
+      state.controller = tb_msgs::ArbiterState::DRIVE_HOME;
       state.closest_obstacle = tb::closestReturn(scanView());
       geometry_msgs::Twist out;
       if (!answered) why = "no new /scan within 0.5 s (wall) of the last command";

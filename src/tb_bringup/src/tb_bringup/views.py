@@ -42,6 +42,17 @@ class Candidates:
         return arcs, chosen
 
 
+# tb_msgs/ArbiterState's controller constants (DQN=0 ... STOP=5), here by value so that views read bags without
+# ROS; bags recorded before they were constants carry the names themselves.
+CONTROLLER_NAMES = ("dqn", "dwa", "recovery", "rotate", "drive_home", "stop")
+
+
+def controller_name(controller: int | str) -> str:
+    if isinstance(controller, str):
+        return controller
+    return CONTROLLER_NAMES[controller] if 0 <= controller < len(CONTROLLER_NAMES) else f"controller {controller}"
+
+
 @dataclass
 class Scene:
     """What one frame shows; the live node and the bag reader fill it the same way."""
@@ -140,7 +151,7 @@ def read_recording(bag: str | Path, odom: str = "/odom", scan: str = "/scan", go
     ends = sorted(_stamp(m) for _, _, m in read_topic(bag, METRICS_TOPIC))
     missing: list[str] = []
     maps = _optional(bag, "/map", occupancy_of, missing)
-    controllers = _optional(bag, "/dwa/state", lambda m: str(m.controller), missing)
+    controllers = _optional(bag, "/dwa/state", lambda m: controller_name(m.controller), missing)
     candidates = _optional(bag, "/dwa/candidates", candidates_of, missing)
     return Recording(poses, scans, goals, ends, maps, controllers, candidates, missing)
 

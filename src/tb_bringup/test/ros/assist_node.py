@@ -30,9 +30,9 @@ class TestAssist(unittest.TestCase):
         self.assertTrue(metrics and metrics[-1].episode == 3, "three episodes did not finish")
         self.assertGreater(sum(m.assisted_steps for m in metrics), 0, "the DWA never drove")
         controllers = {s.controller for s in states}
-        self.assertIn("dqn", controllers)
-        self.assertIn("drive_home", controllers, "no drive home between episodes")
-        self.assertFalse(any(s.controller == "stop" for s in states[5:]), "the arbiter stopped the robot")
+        self.assertIn(ArbiterState.DQN, controllers)
+        self.assertIn(ArbiterState.DRIVE_HOME, controllers, "no drive home between episodes")
+        self.assertFalse(any(s.controller == ArbiterState.STOP for s in states[5:]), "the arbiter stopped the robot")
         # The DWA's arcs go out while it drives, and the live view draws frames of the running graph.
         self.assertTrue(candidates, "no dwa/candidates while the DWA drove")
         self.assertTrue(all(len(c.v) == len(c.w) == len(c.admissible) > 0 for c in candidates))

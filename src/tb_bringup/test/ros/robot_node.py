@@ -56,9 +56,9 @@ class TestRobotLaunch(unittest.TestCase):
                 self.assertGreaterEqual(world.clearance(x, y), 0.3 - 0.15, f"goal {(x, y)} too close to a wall")
 
         controllers = [s.controller for s in states]
-        self.assertIn("drive_home", controllers, "no drive home between episodes")
+        self.assertIn(ArbiterState.DRIVE_HOME, controllers, "no drive home between episodes")
         if not assist:
-            self.assertNotIn("dwa", controllers, "assist:=false but the DWA took over")
+            self.assertNotIn(ArbiterState.DWA, controllers, "assist:=false but the DWA took over")
         # Episode 2 starts where drive-home left the robot: near home (0, 0).
         second = [g for g in goals if g.header.stamp > metrics[-2].header.stamp]
         self.assertTrue(second, "no goal published for episode 2")

@@ -91,7 +91,7 @@ def _recorded_bag(path, episodes=2, steps=12, assist=False):
                 if assist:
                     k = (t - 1) // 200_000_000 % steps
                     state = types["tb_msgs/msg/ArbiterState"](
-                        header=header(t), controller="dwa" if k >= 5 else "dqn", closest_obstacle=1.0,
+                        header=header(t), controller=1 if k >= 5 else 0, closest_obstacle=1.0,
                         dqn_cmd=twist.twist, cmd=twist.twist, takeovers=0, dwa_steps=0, dqn_steps=0, reason="",
                     )  # fmt: skip
                     w.write(c["/dwa/state"], t, store.serialize_ros1(state, "tb_msgs/msg/ArbiterState"))
@@ -171,3 +171,13 @@ def test_an_episode_outside_the_bag_is_one_clear_line(tmp_path, capsys):
     assert "episode: expected 1..1 (episodes in the bag), got 4" in capsys.readouterr().err
     with pytest.raises(BagError):
         views.episode_frames(views.read_recording(bag), 0)
+
+
+def test_controller_names_are_the_messages_constants_and_old_bags_names_pass():
+    from tb_bringup.views import CONTROLLER_NAMES, controller_name
+    from tb_msgs.msg import ArbiterState
+
+    for i, name in enumerate(CONTROLLER_NAMES):
+        assert getattr(ArbiterState, name.upper()) == i
+    assert controller_name("dwa") == "dwa"  # a bag recorded when the controller was a string
+    assert controller_name(9) == "controller 9"

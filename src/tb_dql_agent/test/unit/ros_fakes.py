@@ -46,9 +46,13 @@ def contact(t: float, collided: bool = False) -> Collision:
     return msg
 
 
+CONTROLLERS = {"dqn": ArbiterState.DQN, "dwa": ArbiterState.DWA, "recovery": ArbiterState.RECOVERY,
+               "drive_home": ArbiterState.DRIVE_HOME, "stop": ArbiterState.STOP}  # fmt: skip
+
+
 def decision(t: float, controller: str = "dqn", v: float = 0.0, w: float = 0.0, reason: str = "") -> ArbiterState:
     msg = ArbiterState()
-    msg.header.stamp, msg.controller, msg.reason = stamp(t), controller, reason
+    msg.header.stamp, msg.controller, msg.reason = stamp(t), CONTROLLERS[controller], reason
     msg.cmd.linear.x, msg.cmd.angular.z = v, w
     return msg
 

@@ -10,6 +10,7 @@ from ros_fakes import contact, decision, odom, scan, stamp
 from tb_common.stamps import Order
 from tb_dql_agent.env import EpisodeInterruptedError
 from tb_dql_agent.ros.sync import StreamSync
+from tb_msgs.msg import ArbiterState
 
 
 def streams(contacts: bool = False, arbiter: bool = False) -> StreamSync:
@@ -145,7 +146,7 @@ def test_the_arbiters_decision_is_found_by_the_stamp_of_the_scan_the_command_ans
     s = streams(arbiter=True)
     s.on_decision(decision(1.0, "dqn"))
     s.on_decision(decision(1.2, "dwa"))
-    assert s.decision(stamp(1.2)).controller == "dwa"
+    assert s.decision(stamp(1.2)).controller == ArbiterState.DWA
     s.decision_timeout = 0.05
     assert s.decision(stamp(1.4)) is None
 

@@ -62,10 +62,10 @@ class TestArbiterBadInput(unittest.TestCase):
 
         for v, w in ((math.nan, 0.0), (0.1, math.inf)):
             s = send(v, w)
-            self.assertEqual(s.controller, "stop")
+            self.assertEqual(s.controller, ArbiterState.STOP)
             self.assertEqual((s.cmd.linear.x, s.cmd.angular.z), (0.0, 0.0))
         s = send(0.15, 0.0)
-        self.assertEqual(s.controller, "dqn")
+        self.assertEqual(s.controller, ArbiterState.DQN)
         self.assertEqual(s.cmd.linear.x, 0.15)
 
     def test_a_bad_parameter_is_one_fatal_line(self) -> None:

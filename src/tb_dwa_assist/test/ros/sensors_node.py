@@ -85,11 +85,11 @@ class TestArbiterSensors(unittest.TestCase):
                 return states[-1]
 
         s = send()
-        self.assertIn(s.controller, ("dwa", "recovery"), s.reason)
+        self.assertIn(s.controller, (ArbiterState.DWA, ArbiterState.RECOVERY), s.reason)
         self.assertLess(s.cmd.linear.x, 0.15)  # not straight on into the wall
         at(11.0)  # a second later, nothing new
         s = send()
-        self.assertEqual(s.controller, "stop")
+        self.assertEqual(s.controller, ArbiterState.STOP)
         self.assertIn("/scan", s.reason)
         self.assertEqual((s.cmd.linear.x, s.cmd.angular.z), (0.0, 0.0))
 
@@ -105,7 +105,7 @@ class TestArbiterSensors(unittest.TestCase):
         tf_pub.publish(TFMessage([tf]))
         threading.Event().wait(0.5)
         s = send()
-        self.assertIn(s.controller, ("dwa", "recovery"), s.reason)
+        self.assertIn(s.controller, (ArbiterState.DWA, ArbiterState.RECOVERY), s.reason)
         self.assertEqual(s.header.stamp, stamp)
 
 

@@ -17,7 +17,7 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 
-from tb_bringup.views import Scene, candidates_of
+from tb_bringup.views import Scene, candidates_of, controller_name
 from tb_common.ros.tf import TF_ERRORS, corrected_pose, odometry_pose
 from tb_msgs.msg import ArbiterState, DwaCandidates, EpisodeMetrics
 from tb_slam.ros.msg_conversion import from_occupancy_grid
@@ -86,7 +86,7 @@ class LiveView:
 
     def on_state(self, msg: ArbiterState) -> None:
         with self.lock:
-            self.scene.on_controller(msg.controller)
+            self.scene.on_controller(controller_name(msg.controller))
 
     def on_candidates(self, msg: DwaCandidates) -> None:
         c = candidates_of(msg)

@@ -19,6 +19,7 @@ from tb_dql_agent.actions import command
 from tb_dql_agent.env import EpisodeInterruptedError, Pose, StepResult
 from tb_dql_agent.ros.reset import Reset
 from tb_dql_agent.ros.sync import StreamSync
+from tb_msgs.msg import ArbiterState
 
 
 class Publisher(Protocol):
@@ -88,7 +89,7 @@ class RosEnv:
         # The arbiter holds the robot while a sensor or SLAM is missing: wait (asking again, which in lockstep is
         # what steps the simulator) instead of playing the episode on with a robot that does not move.
         give_up = time.monotonic() + self.stop_timeout
-        while state is not None and state.controller == "stop" and not collided:
+        while state is not None and state.controller == ArbiterState.STOP and not collided:
             rospy.logwarn_throttle(5.0, f"the arbiter holds the robot ({state.reason}); waiting")
             if time.monotonic() > give_up:
                 raise EpisodeInterruptedError(f"the arbiter held the robot for {self.stop_timeout} s: {state.reason}")
@@ -100,9 +101,9 @@ class RosEnv:
         if state is None:
             rospy.logwarn_throttle(10.0, f"no arbiter decision stamped {stamp.to_sec():.2f}; counting a DQN step")
             return StepResult(ranges, pose, collided)
-        if state.controller == "dqn":
+        if state.controller == ArbiterState.DQN:
             return StepResult(ranges, pose, collided)
-        if state.controller == "stop":  # nothing was driven: nothing to learn as an action
+        if state.controller == ArbiterState.STOP:  # nothing was driven: nothing to learn as an action
             return StepResult(ranges, pose, collided, True, None)
         return StepResult(ranges, pose, collided, True, (state.cmd.linear.x, state.cmd.angular.z))
 
