@@ -38,6 +38,7 @@ test: build lint test-ros test-core
 lint:
 	@$(ENV) && ruff check src tests conftest.py && ruff format --check src tests conftest.py
 	@find src -name '*.cpp' -o -name '*.hpp' | xargs clang-format --dry-run -Werror
+	@$(ENV) && mypy
 
 test-ros:
 	@rm -rf build/test_results && bash tools/build.sh run_tests -j1 > test-ros.log 2>&1 || { tail -60 test-ros.log; exit 1; }

@@ -13,6 +13,7 @@ import struct
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from rosbags.rosbag1 import Reader, ReaderError, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
@@ -35,8 +36,9 @@ class BagReport:
 
 
 # --- reading -----------------------------------------------------------------------------------------------------
-def read_topic(path: str | Path, topic: str, report: BagReport | None = None) -> Iterator[tuple[int, str, object]]:
-    """(time ns, message type, decoded message) of every message on `topic`."""
+def read_topic(path: str | Path, topic: str, report: BagReport | None = None) -> Iterator[tuple[int, str, Any]]:
+    """(time ns, message type, decoded message) of every message on `topic`. The message's class is built from the
+    bag's own definition, so its fields are known only at run time."""
     path = Path(path)
     report = report if report is not None else BagReport(str(path))
     if not path.is_file():
@@ -70,7 +72,7 @@ def _register(typestore, msgtype: str, msgdef: str, path: Path) -> None:
         raise BagError(f"{path}: cannot use the bag's definition of {msgtype}: {exc}") from None
 
 
-def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tuple[int, str, object]]:
+def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tuple[int, str, Any]]:
     """Read a ROS 1 (v2.0) bag record by record, without its index, until the file ends or is cut."""
     data = path.read_bytes()
     if not data.startswith(b"#ROSBAG V2.0\n"):
@@ -91,7 +93,7 @@ def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tupl
             yield header, buf[start : start + dlen], start + dlen <= len(buf)
             offset = start + dlen
 
-    def handle(header: dict[str, bytes], payload: bytes) -> Iterator[tuple[int, str, object]]:
+    def handle(header: dict[str, bytes], payload: bytes) -> Iterator[tuple[int, str, Any]]:
         op = header.get("op", b"\x00")[0]
         if op == 0x07:  # connection
             conn = struct.unpack("<I", header["conn"])[0]

@@ -10,8 +10,10 @@ from __future__ import annotations
 import argparse
 import bisect
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 
@@ -149,7 +151,10 @@ def _first(item: tuple) -> int:
     return item[0]
 
 
-def _latest(items: list[tuple[int, object]], stamps: list[int], t: int):
+V = TypeVar("V")
+
+
+def _latest(items: Sequence[tuple[int, V]], stamps: list[int], t: int) -> V | None:
     i = bisect.bisect_right(stamps, t) - 1
     return items[i][1] if i >= 0 else None
 
@@ -210,7 +215,7 @@ def render_frames(frames: list[tuple[int, Scene]], world_name: str | None, out: 
 def write_gif(frames: list[Path], path: Path, seconds_per_frame: float = 0.2) -> Path:
     from PIL import Image
 
-    images = [Image.open(p).convert("P", palette=Image.ADAPTIVE) for p in frames]
+    images = [Image.open(p).convert("P", palette=Image.Palette.ADAPTIVE) for p in frames]
     images[0].save(
         path, save_all=True, append_images=images[1:], duration=int(seconds_per_frame * 1000), loop=0, optimize=False
     )

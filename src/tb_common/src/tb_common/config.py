@@ -6,11 +6,18 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, ClassVar, Protocol, TypeVar
 
 import yaml
 
-T = TypeVar("T")
+
+class Dataclass(Protocol):
+    """A dataclass (its class or an instance), what dataclasses.fields reads."""
+
+    __dataclass_fields__: ClassVar[dict[str, dataclasses.Field[Any]]]
+
+
+T = TypeVar("T", bound=Dataclass)
 
 
 class ConfigError(ValueError):
@@ -90,8 +97,14 @@ def _from_dict(cls: type[T], data: dict | None, source: str, prefix: str) -> T:
     for name, value in data.items():
         f = names[name]
         fname = prefix + name
-        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
-        if dataclasses.is_dataclass(default):
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:
+            # The default's type is what a given value is checked and converted against.
+            raise TypeError(f"{cls.__name__}.{name} has no default, so the config cannot check its values")
+        if dataclasses.is_dataclass(default) and not isinstance(default, type):  # a nested section
             kwargs[name] = _from_dict(type(default), value, source, fname + ".")
             continue
         kwargs[name] = _coerce(value, default, fname, source)

@@ -66,12 +66,12 @@ class DQNAgent:
             target = rew_t + self.config.gamma * (1.0 - done_t) * next_q
         self.q.train()
         q = self.q(obs_t).gather(1, act_t.unsqueeze(1)).squeeze(1)
-        loss = self.loss_fn(q, target)
+        loss_t = self.loss_fn(q, target)
         self.optimizer.zero_grad(set_to_none=True)
-        loss.backward()
+        loss_t.backward()
         self.optimizer.step()
         self._count_update()
-        return float(loss.detach())
+        return float(loss_t.detach())
 
     def _count_update(self) -> None:
         self.updates += 1

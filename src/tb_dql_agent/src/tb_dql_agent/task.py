@@ -50,6 +50,12 @@ class NavigationTask:
     def obs_dim(self) -> int:
         return self.config.beams + 4
 
+    def current_goal(self) -> tuple[float, float]:
+        """The goal being driven to; there is none before start_episode."""
+        if self.goal is None:
+            raise RuntimeError("NavigationTask: no goal yet (start_episode assigns the first)")
+        return self.goal
+
     def _assign_goal(self, pose: tuple[float, float, float], rng: np.random.Generator) -> None:
         self.goal = self.sample_goal(rng, self.goal, (pose[0], pose[1]))
         self.goal_distance = max(math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1]), 1e-6)
@@ -64,7 +70,7 @@ class NavigationTask:
     def observe(self, ranges: np.ndarray, pose: tuple[float, float, float]) -> np.ndarray:
         clean = sanitize_ranges(ranges, self.config.range_max, self.config.beams)
         self._clean = clean
-        return build_state(clean, self.beam_angles, pose, self.goal, self.config.range_max, self.state)
+        return build_state(clean, self.beam_angles, pose, self.current_goal(), self.config.range_max, self.state)
 
     def step(
         self,
@@ -78,7 +84,8 @@ class NavigationTask:
         cfg = self.config
         self.steps += 1
         state = self.observe(ranges, pose)
-        distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
+        goal = self.current_goal()
+        distance = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
         heading = float(state[cfg.beams]) * math.pi
         collision = collided or float(self._clean.min()) < cfg.collision_distance
         goal_reached = not collision and distance < cfg.goal_tolerance

@@ -93,7 +93,7 @@ class Trainer:
         eps = self.exploration.epsilon if epsilon is None else epsilon
         ranges, pose = self.env.reset()
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
-        self.env.set_goal(self.task.goal)
+        self.env.set_goal(self.task.current_goal())
         self.violations.reset()
         goals = violations = steps = assisted = takeovers = 0
         was_assisted = False
@@ -114,8 +114,8 @@ class Trainer:
             if outcome.goal_reached:
                 goals += 1
                 assigned += 1
-                self.env.set_goal(self.task.goal)
-            stored = action
+                self.env.set_goal(self.task.current_goal())
+            stored: int | None = action
             if step.assisted:
                 assisted += 1
                 takeovers += not was_assisted
@@ -169,10 +169,12 @@ class Trainer:
     def _assisted_action(self, chosen: int, executed: tuple[float, float] | None) -> int | None:
         """What replay learns from a step the DWA drove (learner.assisted_replay, docs/method.md)."""
         mode = self.config.learner.assisted_replay
-        if mode == "skip" or (mode == "executed" and executed is None):
-            return None  # executed None: the arbiter stopped the robot, no action ran
+        if mode == "skip":
+            return None
         if mode == "dqn":
             return chosen
+        if executed is None:
+            return None  # the arbiter stopped the robot, no action ran
         return int(np.argmin([abs(executed[1] - w) for w in ANGULAR]))  # all actions share v: nearest turn rate
 
     # --- checkpoints ---------------------------------------------------------------------------------------------

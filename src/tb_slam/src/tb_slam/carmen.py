@@ -59,5 +59,6 @@ def read_carmen(path: str | Path, fov: float = math.pi) -> CarmenLog:
         stamps.append(stamp)
     if not ranges:
         raise CarmenError(f"{path}: no FLASER lines")
+    assert count is not None  # every FLASER line sets it, and there was one
     increment = fov / (count - 1) if count > 1 else 0.0
     return CarmenLog(np.array(ranges), np.array(odometry), np.array(stamps), -fov / 2.0, increment, str(path))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -114,6 +115,12 @@ MODES = ("mapping", "localization")
 UNKNOWN_POLICIES = ("free", "occupied")
 
 
+def _list_default(*values: float) -> Callable[[], Any]:
+    """The default_factory of a tuple field that is given as a list: the default's type is the one from_dict accepts,
+    and YAML and the parameter server give lists; __post_init__ makes the tuple the field is typed as."""
+    return lambda: list(values)
+
+
 def _finite_pose(value: Any) -> bool:
     return (
         isinstance(value, list | tuple)
@@ -147,14 +154,14 @@ class SlamNodeConfig:
     seed: int = 0
     # localization: where the robot stood when odometry read zero, [x, y, yaw] in the map frame
     initial_pose: tuple[float, float, float] = field(
-        default_factory=lambda: [0.0, 0.0, 0.0],
+        default_factory=_list_default(0.0, 0.0, 0.0),
         metadata=constraint(_finite_pose, "[x, y, yaw] in the map frame (finite numbers)"),
     )
     # s (wall) between saves of the localization estimate to ~saved_pose; <= 0: never
     save_pose_period: float = 2.0
     # map -> odom written by a previous run of the node (a respawn resumes from it); []: none
     saved_pose: tuple[float, ...] = field(
-        default_factory=list,
+        default_factory=_list_default(),
         metadata=constraint(lambda p: p == [] or _finite_pose(p), "[] or map -> odom [x, y, yaw] (finite numbers)"),
     )
 

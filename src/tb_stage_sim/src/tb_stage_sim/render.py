@@ -80,9 +80,13 @@ def render_scene(
 ) -> Path:
     """One PNG of whatever layers are given: a map (occupancy grid) and/or a world's geometry, the trajectory,
     goals, the robot and its scan, the DWA's arcs (admissible or not) and the chosen one, and takeover points."""
-    if world is None and occupancy is None:
+    if world is not None:
+        bounds = world.bounds
+    elif occupancy is not None:
+        bounds = occupancy.bounds
+    else:
         raise ValueError("render_scene: needs a world or an occupancy grid to draw on")
-    x0, y0, x1, y1 = world.bounds if world is not None else occupancy.bounds
+    x0, y0, x1, y1 = bounds
     fig, ax = plt.subplots(figsize=(7, max(2.0, 7 * (y1 - y0) / max(x1 - x0, 1e-6))))
     if occupancy is not None:
         g = np.asarray(occupancy.grid, dtype=float)

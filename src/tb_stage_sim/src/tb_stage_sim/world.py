@@ -159,6 +159,10 @@ class _Reader:
             raise self.fail(field_name, f"a list of {n} numbers", value)
         return [self.number(v, f"{field_name}[{i}]") for i, v in enumerate(value)]
 
+    def point(self, value: Any, field_name: str) -> tuple[float, float]:
+        x, y = self.numbers(value, 2, field_name)
+        return (x, y)
+
     def mapping(self, value: Any, field_name: str, keys: set[str], required: set[str]) -> dict:
         if not isinstance(value, dict):
             raise self.fail(field_name, f"a mapping with keys {sorted(keys)}", value)
@@ -235,7 +239,7 @@ def parse_world(data: Any, source: str, robot_radius: float = burger.RADIUS) -> 
         pts_raw = poly["points"]
         if not isinstance(pts_raw, list) or len(pts_raw) < 3:
             raise r.fail(f"{fname}.points", "a list of at least 3 [x, y] points", pts_raw)
-        pts = [tuple(r.numbers(p, 2, f"{fname}.points[{j}]")) for j, p in enumerate(pts_raw)]
+        pts = [r.point(p, f"{fname}.points[{j}]") for j, p in enumerate(pts_raw)]
         if polygon_self_intersects(pts):
             raise r.fail(f"{fname}.points", "a simple (not self-intersecting) polygon", pts_raw)
         if abs(polygon_area(pts)) < 1e-9:
@@ -299,5 +303,5 @@ def _parse_goals(r: _Reader, value: Any, bounds: tuple[float, float, float, floa
     pts_raw = value["points"]
     if not isinstance(pts_raw, list) or not pts_raw:
         raise r.fail("goals.points", "a non-empty list of [x, y] points", pts_raw)
-    pts = tuple(tuple(r.numbers(p, 2, f"goals.points[{j}]")) for j, p in enumerate(pts_raw))
+    pts = tuple(r.point(p, f"goals.points[{j}]") for j, p in enumerate(pts_raw))
     return GoalSpec(region=None, points=pts, clearance=clearance)
