@@ -5,9 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
-from tb_common.config import ConfigError, constraint, from_dict, positive, unit_interval
+from tb_common.config import ConfigError, constraint, from_dict, load, merge, positive, unit_interval
 from tb_common.paths import share
 
 METHODS = ("static", "scenario", "dynamic")
@@ -110,26 +108,6 @@ def default_config_path() -> Path:
 
 def load_config(path: str | Path | None = None, overrides: dict | None = None) -> TrainConfig:
     """The YAML file (if any), then `overrides` ({"run": {"seed": 3}}), over the defaults."""
-    data: dict = {}
-    source = "defaults"
-    if path is not None:
-        source = str(path)
-        try:
-            data = yaml.safe_load(Path(path).read_text()) or {}
-        except OSError as exc:
-            raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
-        except UnicodeDecodeError as exc:
-            raise ConfigError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML: {exc}") from None
-    for key, value in (overrides or {}).items():
-        if isinstance(value, dict) and isinstance(data.get(key), dict):
-            data[key] = {**data[key], **value}
-        else:
-            data[key] = value
-    try:
-        return from_dict(TrainConfig, data, source=source)
-    except ConfigError as exc:
-        if source in str(exc):
-            raise
-        raise ConfigError(f"{source}: {exc}") from None  # a check across fields: still name the file
+    if path is None:
+        return from_dict(TrainConfig, merge({}, overrides), source="defaults")
+    return load(TrainConfig, path, overrides)
