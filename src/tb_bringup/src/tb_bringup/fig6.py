@@ -2,12 +2,13 @@
 
     python -m tb_bringup.fig6 --out runs/fig6 --seeds 5
 
-The physical experiment's protocol (§5): a map is built first with tb_slam (mapping.launch, realistic LiDAR and
-odometry noise), then each run trains from scratch for 77 episodes on that map, localizing with tb_slam, in lockstep
-with the simulator: simulator + map server + SLAM (localization) + DWA arbiter + agent, every one a real node. Both arms
-are reset by the arbiter's drive-home action; when a drive home fails the simulator's reset service teleports the robot
-(counted in each run's resets.json and in the table). The DQL-alone arm runs the same graph with the takeover
-distance at 0, so only the takeover differs. Each run gets its own ROS master; finished runs are left alone.
+The physical experiment's protocol (§5): a map is built first with tb_slam (mapping.launch, with the chosen LiDAR and
+odometry noise profile, `stress` by default), then each run trains from scratch for 77 episodes on that map,
+localizing with tb_slam, in lockstep with the simulator: simulator + map server + SLAM (localization) + DWA arbiter +
+agent, every one a real node. Both arms are reset by the arbiter's drive-home action; when a drive home fails the
+simulator's reset service teleports the robot (counted in each run's resets.json and in the table). The DQL-alone arm
+runs the same graph with the takeover distance at 0, so only the takeover differs. Each run gets its own ROS master;
+finished runs are left alone.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import numpy as np
 from tb_bringup.analyze import plot_fig6
 from tb_bringup.results import markdown_table, mean_ci, read_metrics
 from tb_dql_agent.config import METHODS
+from tb_stage_sim.config import noise_profiles
 
 ARMS = {"dwa": ("DQL + DWA", 0.17), "alone": ("DQL alone", 0.0)}
 PAPER = {"DQL + DWA": 28, "DQL alone": 2}  # Fig. 6: cumulative goals after 77 episodes on the robot
@@ -142,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         help="saved: map built first, then localization (default); slam: live SLAM; world: ground-truth raster",
     )
     p.add_argument("--map", help="an existing map YAML for --map-source saved (default: build OUT/map/maze.yaml)")
-    p.add_argument("--noise", default="stress", choices=("none", "gazebo", "lds01", "stress", "realistic"))
+    p.add_argument("--noise", default="stress", choices=noise_profiles())
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (each is a whole ROS graph)")
     p.add_argument("--port", type=int, default=11411, help="first ROS master port; job k uses port + k")
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="wall seconds per run")
