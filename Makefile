@@ -42,7 +42,10 @@ lint:
 
 test-ros:
 	@rm -rf build/test_results && bash tools/build.sh run_tests -j1 > test-ros.log 2>&1 || { tail -60 test-ros.log; exit 1; }
-	@$(ENV) && catkin_test_results build/test_results --verbose || { grep -E 'FAIL|ERROR|Traceback' -A5 test-ros.log | head -80; exit 1; }
+	@$(ENV) && catkin_test_results build/test_results --verbose > test-results.log 2>&1 || { \
+	  grep -E 'FAIL|ERROR|Traceback' -A5 test-ros.log | head -60; echo "== failing tests (whole report: test-results.log)"; \
+	  grep -vE '^\s*$$' test-results.log | tail -40; exit 1; }
+	@tail -1 test-results.log
 
 test-core:
 	@$(ENV) && python -m pytest -q
@@ -52,4 +55,4 @@ bench: build
 	@echo "== bench_dwa" && $(ROOT)/devel/lib/tb_dwa_assist/bench_dwa
 
 clean:
-	rm -rf build devel install build.log test-ros.log
+	rm -rf build devel install build.log test-ros.log test-results.log
