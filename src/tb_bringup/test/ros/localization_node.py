@@ -17,7 +17,12 @@ class TestLocalization(unittest.TestCase):
         self.assertTrue(probe.wait_node_gone("/explorer", 200.0), "the explorer did not finish its tour")
         slam, odom = probe.errors("map")
         self.assertGreater(len(slam), 150)
-        self.assertGreater(len(probe.odom), len(slam) + 20, "SLAM started with the robot: the test needs it late")
+        # The test starts late itself on a loaded machine, so "late" is judged on where the robot was, not on counts.
+        first = probe.first_tracked("map")
+        self.assertIsNotNone(first)
+        moved = np.hypot(first[0], first[1])  # from maze_physical's start pose (0, 0)
+        rospy.loginfo("localization test: SLAM began %.2f m from the start", moved)
+        self.assertGreater(moved, 0.1, "SLAM started before the robot moved: the test needs it late")
         rms = np.sqrt(np.mean(slam[10:] ** 2))
         rospy.loginfo("localization test: rms %.3f m, odometry max drift %.3f m", rms, odom.max())
         self.assertGreater(odom.max(), 0.1)

@@ -70,3 +70,17 @@ class SlamProbe:
             slam_err.append(np.hypot(t.x - tx, t.y - ty))
             odom_err.append(np.hypot(ox - tx, oy - ty))
         return np.array(slam_err), np.array(odom_err)
+
+    def first_tracked(self, frame: str = "map") -> tuple[float, float, float] | None:
+        """The ground-truth pose at the first /odom stamp for which tf frame -> base_footprint exists: where the robot
+        was when SLAM's estimate began (independent of when this probe subscribed)."""
+        with self.lock:
+            truth = dict(self.truth)
+            stamps = [stamp for stamp, _ in self.odom if stamp in truth]
+        for stamp in stamps:
+            try:
+                self.tf_buffer.lookup_transform(frame, "base_footprint", stamp)
+            except tf2_ros.TransformException:
+                continue
+            return truth[stamp]
+        return None
