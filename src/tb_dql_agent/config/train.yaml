@@ -17,7 +17,9 @@ learner:
   learning_starts: 64
   optimizer: rmsprop         # rmsprop + mse as ROBOTIS; or adam + huber
   loss: mse
-  assisted_replay: executed  # DWA-driven steps: executed (nearest action) | skip | dqn
+  assisted_replay: executed  # DWA-driven steps: executed (the action the command matches) | skip | dqn
+  assisted_tolerance_v: 0.05 # m/s: executed, |v - 0.15| within this ...
+  assisted_tolerance_w: 0.25 # rad/s: ... and |w - the action's turn rate| within this, else not stored
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd

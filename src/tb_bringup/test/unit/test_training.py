@@ -198,25 +198,57 @@ def test_small_config_helper_matches_file():
     assert small_config().learner.batch_size == 64
 
 
-@pytest.mark.parametrize("mode,expected", [("executed", 4), ("dqn", 2), ("skip", None)])
-def test_assisted_steps_in_replay(make_trainer, mode, expected):
-    trainer = make_trainer(learner={"assisted_replay": mode})
-    # The DWA turned right at 1.2 rad/s where the DQN chose straight: nearest action is -1.5 rad/s (index 4).
-    assert trainer._assisted_action(2, (0.1, -1.2)) == expected
-
-
-def test_takeovers_count_runs_of_assisted_steps(make_trainer):
-    trainer = make_trainer(run={"episodes": 1})
+def relabel_as_assisted(trainer, commands):
+    """Report the env's step k (1-based) in `commands` as driven by the DWA with the executed (v, w) commands[k]."""
     original, calls = trainer.env.step, {"n": 0}
 
     def step(action):
         calls["n"] += 1
         result = original(action)
-        if calls["n"] in (3, 4, 5, 8):  # two takeovers: steps 3-5 and step 8
-            return dataclasses.replace(result, assisted=True, executed=(0.1, 0.5))
+        if calls["n"] in commands:
+            return dataclasses.replace(result, assisted=True, executed=commands[calls["n"]])
         return result
 
     trainer.env.step = step
+
+
+def record_calls(obj, name, keep):
+    """Wrap obj.name so that each call appends keep(args, result) to the returned list."""
+    original, log = getattr(obj, name), []
+
+    def wrapper(*args):
+        result = original(*args)
+        log.append(keep(args, result))
+        return result
+
+    setattr(obj, name, wrapper)
+    return log
+
+
+# An arc 0.011 m/s slow and 0.05 rad/s right of the slow right turn (action index 3), a reverse, a turn in place,
+# a stop: only the arc is one of the DQN's actions.
+ASSISTED = {3: (0.139, -0.8), 4: (-0.05, 0.0), 5: (0.0, 1.0), 6: None}
+
+
+@pytest.mark.parametrize("mode", ["executed", "skip", "dqn"])
+def test_assisted_transitions_pair_the_credited_action_with_its_reward(make_trainer, mode):
+    trainer = make_trainer(run={"episodes": 1}, learner={"assisted_replay": mode})
+    relabel_as_assisted(trainer, ASSISTED)
+    chosen = record_calls(trainer.agent, "act", lambda args, action: action)
+    scored = record_calls(trainer.task, "step", lambda args, out: (args[0], out[1].reward))
+    stored = record_calls(trainer.replay, "add", lambda args, _: (args[1], args[2]))
+    m = trainer.run_episode()
+    assert m.steps > 6 and len(scored) == m.steps
+    credited = {"executed": [3, None, None, None], "skip": [None] * 4, "dqn": chosen[2:6]}[mode]
+    assert [a for a, _ in scored[:6]] == chosen[:2] + credited
+    assert [a for a, _ in scored[6:]] == chosen[6:]  # the DQN drove again
+    # Replay holds exactly the credited steps, each with the reward scored for its action.
+    assert stored == [s for s in scored if s[0] is not None]
+
+
+def test_takeovers_count_runs_of_assisted_steps(make_trainer):
+    trainer = make_trainer(run={"episodes": 1})
+    relabel_as_assisted(trainer, {k: (0.1, 0.5) for k in (3, 4, 5, 8)})  # two takeovers: steps 3-5 and step 8
     m = trainer.run_episode()
     assert m.steps >= 8
     assert (m.assisted_steps, m.takeovers) == (4, 2)

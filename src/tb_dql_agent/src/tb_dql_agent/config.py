@@ -5,10 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tb_common.config import ConfigError, constraint, from_dict, load, merge, positive, unit_interval
+from tb_common.config import ConfigError, constraint, from_dict, load, merge, non_negative, positive, unit_interval
 from tb_common.paths import share
 
 METHODS = ("static", "scenario", "dynamic")
+ASSISTED_REPLAY = ("executed", "skip", "dqn")
 
 
 @dataclass(frozen=True)
@@ -39,10 +40,13 @@ class LearnerConfig:
         default="rmsprop", metadata=constraint(lambda s: s in ("rmsprop", "adam"), "'rmsprop' or 'adam'")
     )
     loss: str = field(default="mse", metadata=constraint(lambda s: s in ("mse", "huber"), "'mse' or 'huber'"))
-    # A step the DWA drove: store the executed command as the nearest action, skip it, or store the DQN's own.
+    # A step the DWA drove: credit the action its command matches (none: not stored), no action, or the DQN's own.
     assisted_replay: str = field(
-        default="executed", metadata=constraint(lambda s: s in ("executed", "skip", "dqn"), "executed, skip or dqn")
+        default="executed", metadata=constraint(lambda s: s in ASSISTED_REPLAY, "executed, skip or dqn")
     )
+    # `executed`: how far the DWA's (v, w) may be from an action's (0.15 m/s, ANGULAR[k]) to be credited to it
+    assisted_tolerance_v: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (m/s)"))
+    assisted_tolerance_w: float = field(default=0.25, metadata=constraint(non_negative, ">= 0 (rad/s)"))
     double_dqn: bool = False
     dueling: bool = False
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd

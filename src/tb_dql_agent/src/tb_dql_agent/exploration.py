@@ -19,8 +19,9 @@ class ViolationCounter:
     def reset(self) -> None:
         self.streak, self.side = 0, 0
 
-    def step(self, action: int) -> bool:
-        side = 1 if action in LEFT else -1 if action in RIGHT else 0
+    def step(self, action: int | None) -> bool:
+        """None (a step no action is credited with) breaks a streak as going straight does."""
+        side = 0 if action is None else 1 if action in LEFT else -1 if action in RIGHT else 0
         self.streak = self.streak + 1 if side != 0 and side == self.side else (1 if side != 0 else 0)
         self.side = side
         return self.streak >= self.window

@@ -74,13 +74,15 @@ class NavigationTask:
 
     def step(
         self,
-        action: int,
+        action: int | None,
         ranges: np.ndarray,
         pose: tuple[float, float, float],
         collided: bool,
         rng: np.random.Generator,
     ) -> tuple[np.ndarray, Outcome]:
-        """Score the step that just ran; assigns the next goal when this one was reached."""
+        """Score the step that just ran for `action`, the action credited with it (None: none of the actions ran,
+        so the step earns no heading reward, only a collision's or a goal's); assigns the next goal when this one
+        was reached."""
         cfg = self.config
         self.steps += 1
         state = self.observe(ranges, pose)
@@ -93,6 +95,8 @@ class NavigationTask:
             reward = cfg.reward_collision
         elif goal_reached:
             reward = cfg.reward_goal
+        elif action is None:
+            reward = 0.0
         else:
             reward = round(yaw_reward(heading, action) * 5, 2) * 2.0 ** (distance / self.goal_distance)
         if goal_reached:

@@ -11,8 +11,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from tb_dql_agent.actions import ANGULAR, N_ACTIONS
+from tb_dql_agent.actions import N_ACTIONS
 from tb_dql_agent.agent import DQNAgent
+from tb_dql_agent.assisted import AssistedCredit
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
 from tb_dql_agent.env import Env, EpisodeInterruptedError
@@ -56,6 +57,7 @@ class Trainer:
         self.replay = ReplayBuffer(capacity, self.task.obs_dim, config.learner.replay_dtype, seed=seed + 1)
         self.exploration = make_exploration(config.exploration)
         self.violations = ViolationCounter(config.exploration.violation_window)
+        self.credit = AssistedCredit.from_config(config.learner)
         self.metrics: list[EpisodeMetrics] = []
         self.total_goals = 0
         self.goals_assigned = 0
@@ -104,9 +106,12 @@ class Trainer:
         while True:
             action = self.agent.act(obs, eps, self.rng)
             step = self.env.step(action)
-            next_obs, outcome = self.task.step(action, step.ranges, step.pose, step.collided, self.rng)
+            # One action for the step's reward, violation streak and transition: the DQN's choice, or on a step the
+            # DWA drove the one learner.assisted_replay credits (by default what ran; None: nothing is stored).
+            credited = self.credit.action(action, step.assisted, step.executed)
+            next_obs, outcome = self.task.step(credited, step.ranges, step.pose, step.collided, self.rng)
             next_obs = next_obs.copy()
-            violated = self.violations.step(action)
+            violated = self.violations.step(credited)
             violations += violated
             reward = self.exploration.shape_reward(outcome.reward, violated)
             episode_return += reward
@@ -115,18 +120,16 @@ class Trainer:
                 goals += 1
                 assigned += 1
                 self.env.set_goal(self.task.current_goal())
-            stored: int | None = action
             if step.assisted:
                 assisted += 1
                 takeovers += not was_assisted
-                stored = self._assisted_action(action, step.executed)
             was_assisted = step.assisted
             if self.learn:
-                if stored is None:
+                if credited is None:
                     continues = False  # the skipped step breaks the chain of shared observations
                 else:
                     # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
-                    self.replay.add(obs, stored, reward, next_obs, outcome.collision, continues)
+                    self.replay.add(obs, credited, reward, next_obs, outcome.collision, continues)
                     continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
                     loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
@@ -165,17 +168,6 @@ class Trainer:
         )
         self.metrics.append(m)
         return m
-
-    def _assisted_action(self, chosen: int, executed: tuple[float, float] | None) -> int | None:
-        """What replay learns from a step the DWA drove (learner.assisted_replay, docs/method.md)."""
-        mode = self.config.learner.assisted_replay
-        if mode == "skip":
-            return None
-        if mode == "dqn":
-            return chosen
-        if executed is None:
-            return None  # the arbiter stopped the robot, no action ran
-        return int(np.argmin([abs(executed[1] - w) for w in ANGULAR]))  # all actions share v: nearest turn rate
 
     # --- checkpoints ---------------------------------------------------------------------------------------------
     def state_dict(self, with_replay: bool) -> dict:

@@ -14,6 +14,13 @@ def test_violation_counted_at_each_step_of_a_seven_turn_streak():
     assert [c.step(4) for _ in range(7)][-1]
 
 
+def test_a_step_no_action_is_credited_with_breaks_a_streak():
+    c = ViolationCounter(7)
+    flags = [c.step(1) for _ in range(6)] + [c.step(None)] + [c.step(1) for _ in range(6)]
+    assert not any(flags)
+    assert c.step(1)  # the seventh left turn since the break
+
+
 def test_static_decay_has_a_floor():
     s = StaticDecay(epsilon=0.06)
     s.end_episode(EpisodeSummary(0, 0, 0))

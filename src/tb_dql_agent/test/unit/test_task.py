@@ -72,3 +72,14 @@ def test_world_goal_sampler_keeps_away_from_previous_goal_and_robot():
         if previous is not None:
             assert math.dist(g, previous) >= 1.0
         previous = g
+
+
+def test_a_step_no_action_is_credited_with_earns_only_collision_and_goal_rewards():
+    rng = np.random.default_rng(0)
+    task = NavigationTask(TaskConfig(), ANGLES, fixed_goals((1.0, 0.0), (-1.0, 0.0), (1.0, 1.0)))
+    task.start_episode(FREE, (0.0, 0.0, 0.0), rng)
+    assert task.step(None, FREE, (0.5, 0.0, 0.0), False, rng)[1].reward == 0.0  # no heading term
+    o = task.step(None, FREE, (0.85, 0.0, 0.0), False, rng)[1]
+    assert o.goal_reached and o.reward == 200
+    o = task.step(None, FREE, (0.85, 0.0, 0.0), True, rng)[1]
+    assert o.collision and o.reward == -200

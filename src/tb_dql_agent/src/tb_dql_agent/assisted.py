@@ -1,0 +1,52 @@
+"""Which of the DQN's actions a step is credited to when the DWA arbiter drove it (learner.assisted_replay).
+
+The credited action is what the step's reward is scored for, what the violation counter sees and what replay
+stores, so a transition pairs an action with the reward and next state of the step that actually ran."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from tb_dql_agent.actions import ANGULAR, LINEAR, N_ACTIONS
+from tb_dql_agent.config import ASSISTED_REPLAY, LearnerConfig
+
+
+def matching_action(executed: tuple[float, float] | None, tol_v: float, tol_w: float) -> int | None:
+    """The action whose command (LINEAR, ANGULAR[k]) is within (tol_v, tol_w) of the executed (v, w), the nearest
+    turn rate if several are; None when none is: a reverse, a turn in place, a stop (None: the robot was held)."""
+    if executed is None:
+        return None
+    v, w = executed
+    if not (math.isfinite(v) and math.isfinite(w)) or abs(v - LINEAR) > tol_v:
+        return None
+    k = min(range(N_ACTIONS), key=lambda i: abs(w - ANGULAR[i]))
+    return k if abs(w - ANGULAR[k]) <= tol_w else None
+
+
+@dataclass(frozen=True)
+class AssistedCredit:
+    """learner.assisted_replay: `executed` credits the action the DWA's command matches (none: the step is not
+    stored), `skip` credits none, `dqn` the DQN's own choice as if it had run (docs/method.md)."""
+
+    mode: str = "executed"
+    tol_v: float = 0.05
+    tol_w: float = 0.25
+
+    def __post_init__(self) -> None:
+        if self.mode not in ASSISTED_REPLAY:
+            raise ValueError(f"assisted_replay: expected one of {ASSISTED_REPLAY}, got {self.mode!r}")
+        if not (self.tol_v >= 0 and self.tol_w >= 0):
+            raise ValueError(f"assisted tolerances: expected >= 0, got tol_v={self.tol_v}, tol_w={self.tol_w}")
+
+    @classmethod
+    def from_config(cls, config: LearnerConfig) -> AssistedCredit:
+        return cls(config.assisted_replay, config.assisted_tolerance_v, config.assisted_tolerance_w)
+
+    def action(self, chosen: int, assisted: bool, executed: tuple[float, float] | None) -> int | None:
+        """The action credited with a step the DQN chose `chosen` for; None: no action is (nothing is stored)."""
+        if not assisted or self.mode == "dqn":
+            return chosen
+        if self.mode == "skip":
+            return None
+        return matching_action(executed, self.tol_v, self.tol_w)
