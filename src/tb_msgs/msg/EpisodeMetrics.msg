@@ -16,5 +16,6 @@ uint32 total_goals
 uint64 env_steps
 uint32 assisted_steps     # steps driven by another controller (DWA arbiter); 0 without one
 uint32 takeovers          # times that controller took over from the DQN (runs of assisted steps)
+uint32 assisted_goals     # goals reached on steps that controller drove
 string method
 int64 seed

@@ -21,7 +21,7 @@ import numpy as np
 
 from tb_bringup.bags import METRICS_TOPIC, BagError, read_episodes
 from tb_bringup.results import markdown_table, mean_ci, plot_fig4, read_metrics, summary_table
-from tb_dql_agent.metrics import FIELDS
+from tb_dql_agent.metrics import FIELDS, OPTIONAL_FIELDS
 
 
 def load_run(path: Path, topic: str = METRICS_TOPIC) -> tuple[dict[str, np.ndarray], list[str], list[dict]]:
@@ -29,7 +29,7 @@ def load_run(path: Path, topic: str = METRICS_TOPIC) -> tuple[dict[str, np.ndarr
     if path.is_dir():
         path = path / "metrics.csv"
     if path.suffix == ".bag" or path.name.endswith(".bag.active"):
-        rows, report = read_episodes(path, FIELDS, topic)
+        rows, report = read_episodes(path, FIELDS, topic, OPTIONAL_FIELDS)
         if not rows:
             raise BagError(f"{path}: topic {topic} has no episodes")
         columns = {
@@ -57,13 +57,15 @@ def arm_of(columns: dict[str, np.ndarray]) -> str:
 
 
 def plot_fig6(runs: dict[str, list[dict[str, np.ndarray]]], out: Path) -> Path:
-    """Fig. 6: cumulative goals per episode per arm, with collisions and DWA-driven steps per episode."""
-    fig, axes = plt.subplots(1, 4, figsize=(19, 4))
+    """Fig. 6: cumulative goals per episode per arm, with collisions, DWA-driven steps and the goals reached on them
+    per episode."""
+    fig, axes = plt.subplots(1, 5, figsize=(23, 4))
     panels = [
         ("total_goals", "cumulative goals"),
         ("collision", "collisions per episode"),
         ("takeovers", "DWA takeovers per episode"),
         ("assisted_steps", "DWA steps per episode"),
+        ("assisted_goals", "goals reached on DWA steps per episode"),
     ]
     for ax, (key, title) in zip(axes, panels, strict=True):
         for arm, arm_runs in runs.items():

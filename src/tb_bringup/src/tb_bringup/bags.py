@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import bz2
 import struct
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -152,18 +152,31 @@ def _ros2_name(msgtype: str) -> str:
     return msgtype if "/msg/" in msgtype else f"{pkg}/msg/{name}"
 
 
-def read_episodes(path: str | Path, fields: list[str], topic: str = METRICS_TOPIC) -> tuple[list[dict], BagReport]:
-    """The per-episode rows of a bag, with the columns `fields` (the trainer's metrics CSV columns)."""
+def read_episodes(
+    path: str | Path, fields: list[str], topic: str = METRICS_TOPIC, defaults: Mapping[str, Any] | None = None
+) -> tuple[list[dict], BagReport]:
+    """The per-episode rows of a bag, with the columns `fields` (the trainer's metrics CSV columns). A field in
+    `defaults` that the bag's message lacks (recorded before the field existed) reads as its default, with a
+    warning; any other missing field is an error naming it."""
     report = BagReport(str(path))
+    defaults = defaults or {}
     rows: list[dict] = []
+    defaulted: list[str] = []
     for _, msgtype, msg in read_topic(path, topic, report):
-        missing = [f for f in fields if not hasattr(msg, f)]
+        absent = [f for f in fields if not hasattr(msg, f)]
+        missing = [f for f in absent if f not in defaults]
         if missing:
             raise BagError(
                 f"{path}: topic {topic}: {msgtype} lacks field(s) {missing}; expected tb_msgs/EpisodeMetrics with "
                 f"{fields}"
             )
-        rows.append({f: getattr(msg, f) for f in fields})
+        if absent and absent != defaulted:
+            defaulted = absent
+            report.warnings.append(
+                f"{path}: topic {topic}: {msgtype} has no field(s) {absent} (recorded before they existed); "
+                f"read as {[defaults[f] for f in absent]}"
+            )
+        rows.append({f: defaults[f] if f in absent else getattr(msg, f) for f in fields})
     return rows, report
 
 

@@ -121,8 +121,9 @@ def table(by_arm: dict[str, list[dict[str, np.ndarray]]], resets: dict[str, list
                 "cumulative goals (mean [95% CI])": stat(r["total_goals"][n - 1] for r in runs),
                 "paper (robot)": str(PAPER.get(arm, "")),
                 "collisions": stat(r["collision"][:n].sum() for r in runs),
-                "takeovers / episode": stat(r.get("takeovers", np.zeros(n))[:n].mean() for r in runs),
+                "takeovers / episode": stat(r["takeovers"][:n].mean() for r in runs),
                 "DWA steps / episode": stat(r["assisted_steps"][:n].mean() for r in runs),
+                "goals on DWA steps": stat(r["assisted_goals"][:n].sum() for r in runs),
                 "steps / episode": stat(r["steps"][:n].mean() for r in runs),
                 "drive-home resets failed → teleport": f"{failed} of {total}",
             }

@@ -15,12 +15,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from tb_dql_agent.metrics import OPTIONAL_FIELDS
+
 COLORS = {"static": "tab:blue", "scenario": "tab:orange", "dynamic": "tab:green"}
 LABELS = {"static": "DQL (static ε)", "scenario": "Scenario-Based DRL", "dynamic": "Dynamic ε (ours)"}
 
 
 def read_metrics(path: Path) -> dict[str, np.ndarray]:
-    """A metrics CSV as columns of floats (booleans as 0/1); strings are kept as object arrays."""
+    """A metrics CSV as columns of floats (booleans as 0/1); strings are kept as object arrays. A column the run
+    was written without (metrics.OPTIONAL_FIELDS: added since) reads as its default, as a checkpoint does."""
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
@@ -32,6 +35,8 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
             columns[key] = np.array([float(v == "True") if v in ("True", "False") else float(v) for v in values])
         except ValueError:
             columns[key] = np.array(values, dtype=object)
+    for key, default in OPTIONAL_FIELDS.items():
+        columns.setdefault(key, np.full(len(rows), float(default)))
     return columns
 
 

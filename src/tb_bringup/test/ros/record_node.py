@@ -32,7 +32,9 @@ class TestRecord(unittest.TestCase):
         threading.Event().wait(1.0)  # let the recorder write the last metrics message
         lines = [s for s in status if s.startswith(f"episode {EPISODES}:")]
         self.assertTrue(lines, f"expected a status line for episode {EPISODES}, got {status[-3:]}")
-        self.assertRegex(lines[0], r"goals \d+ \(total \d+\) .* eps [\d.]+ .* takeovers 0 \(DWA steps 0\) steps/s \d+")
+        self.assertRegex(
+            lines[0], r"goals \d+ \(total \d+\) .* eps [\d.]+ .* takeovers 0 \(DWA steps 0, goals 0\) steps/s \d+"
+        )
 
         active = Path(str(bag) + ".active")
         self.assertTrue(active.exists(), "a running recording writes BAG.active")

@@ -38,6 +38,7 @@ def episode_rows(n=6, method="dynamic", assisted=0):
             "seed": 4,
             "assisted_steps": assisted,
             "takeovers": 1 if assisted else 0,
+            "assisted_goals": i % 2 if assisted else 0,
         }
         for i in range(1, n + 1)
     ]

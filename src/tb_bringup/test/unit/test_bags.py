@@ -8,7 +8,8 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from tb_bringup import analyze
 from tb_bringup.bags import BagError, read_episodes, write_episodes
-from tb_dql_agent.metrics import FIELDS
+from tb_common.paths import share
+from tb_dql_agent.metrics import FIELDS, OPTIONAL_FIELDS
 
 
 def test_episodes_round_trip_through_a_bag(tmp_path):
@@ -58,6 +59,38 @@ def test_another_robots_message_definition_names_the_missing_fields(tmp_path):
         w.write(c, 1, store.serialize_ros1(cls(episode=1, epsilon=0.5, method="x"), "tb_msgs/msg/EpisodeMetrics"))
     with pytest.raises(BagError, match=r"lacks field\(s\) \['steps', 'goals'"):
         read_episodes(path, FIELDS)
+
+
+def write_older_bag(path, rows, dropped):
+    """A bag recorded with an EpisodeMetrics definition that did not yet have the field `dropped`."""
+    store = get_typestore(Stores.ROS1_NOETIC)
+    lines = share("tb_msgs", "msg", "EpisodeMetrics.msg").read_text().splitlines()
+    definition = "\n".join(line for line in lines if not line.startswith(f"uint32 {dropped} ")) + "\n"
+    assert definition.count("\n") == len(lines) - 1  # exactly one field is gone
+    store.register(get_types_from_msg(definition, "tb_msgs/msg/EpisodeMetrics"))
+    cls = store.types["tb_msgs/msg/EpisodeMetrics"]
+    header = store.types["std_msgs/msg/Header"]
+    stamp = store.types["builtin_interfaces/msg/Time"]
+    with Writer(path) as w:
+        c = w.add_connection("/dql/episode_metrics", "tb_msgs/msg/EpisodeMetrics", typestore=store)
+        for k, row in enumerate(rows):
+            values = {f: row[f] for f in FIELDS if f != dropped}
+            msg = cls(header=header(seq=k, stamp=stamp(sec=k + 1, nanosec=0), frame_id=""), **values)
+            w.write(c, (k + 1) * 10**9, store.serialize_ros1(msg, "tb_msgs/msg/EpisodeMetrics"))
+    return path
+
+
+def test_a_bag_recorded_before_assisted_goals_reads_it_as_zero(tmp_path):
+    rows = _rows(3, assisted=2)
+    bag = write_older_bag(tmp_path / "old.bag", rows, "assisted_goals")
+    with pytest.raises(BagError, match=r"lacks field\(s\) \['assisted_goals'\]"):
+        read_episodes(bag, FIELDS)  # no default given: the field is required
+    got, report = read_episodes(bag, FIELDS, defaults=OPTIONAL_FIELDS)
+    assert got == [r | {"assisted_goals": 0} for r in rows]
+    assert len(report.warnings) == 1 and "has no field(s) ['assisted_goals']" in report.warnings[0]
+    assert analyze.main([str(bag), "-o", str(tmp_path / "out")]) == 0
+    table = (tmp_path / "out" / "00_old_episodes.csv").read_text().splitlines()
+    assert table[0].split(",")[-1] == "assisted_goals" and {line.split(",")[-1] for line in table[1:]} == {"0"}
 
 
 def test_analysis_of_bags_and_csvs_gives_the_same_tables(tmp_path, capsys):

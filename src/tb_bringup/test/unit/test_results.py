@@ -61,3 +61,14 @@ def test_unreadable_metrics_are_one_error(tmp_path, capsys):
     assert "no episodes" in capsys.readouterr().err
     with pytest.raises(ValueError):
         read_metrics(tmp_path / "empty.csv")
+
+
+def test_a_csv_written_before_assisted_goals_reads_it_as_zero(tmp_path):
+    run = write_run(tmp_path / "old", "dynamic", 0, [0.1, 0.2], [1, 2])
+    lines = (run / "metrics.csv").read_text().splitlines()
+    column = lines[0].split(",").index("assisted_goals")
+    older = [",".join(v for i, v in enumerate(line.split(",")) if i != column) for line in lines]
+    (run / "metrics.csv").write_text("\n".join(older) + "\n")
+    columns = read_metrics(run / "metrics.csv")
+    np.testing.assert_array_equal(columns["assisted_goals"], [0.0, 0.0])
+    np.testing.assert_array_equal(columns["violations"], [1.0, 2.0])

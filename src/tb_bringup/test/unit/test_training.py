@@ -246,12 +246,15 @@ def test_assisted_transitions_pair_the_credited_action_with_its_reward(make_trai
     assert stored == [s for s in scored if s[0] is not None]
 
 
-def test_takeovers_count_runs_of_assisted_steps(make_trainer):
-    trainer = make_trainer(run={"episodes": 1})
+def test_takeovers_and_goals_reached_on_assisted_steps_are_counted(make_trainer, tmp_path):
+    # A goal tolerance wider than the arena: every step reaches its goal.
+    trainer = make_trainer(run={"episodes": 1}, task={"goal_tolerance": 10.0})
     relabel_as_assisted(trainer, {k: (0.1, 0.5) for k in (3, 4, 5, 8)})  # two takeovers: steps 3-5 and step 8
-    m = trainer.run_episode()
-    assert m.steps >= 8
-    assert (m.assisted_steps, m.takeovers) == (4, 2)
+    train(trainer, tmp_path)
+    m = trainer.metrics[0]
+    assert m.steps > 8 and m.goals == m.steps
+    assert (m.assisted_steps, m.takeovers, m.assisted_goals) == (4, 2, 4)
+    assert rows(tmp_path / "metrics.csv")[0]["assisted_goals"] == "4"
 
 
 def _limit_file_size(limit: int):

@@ -31,9 +31,14 @@ class EpisodeMetrics:
     seed: int
     assisted_steps: int = 0  # steps another controller drove (DWA arbiter)
     takeovers: int = 0  # times another controller took over from the DQN (runs of assisted steps)
+    assisted_goals: int = 0  # goals reached on steps another controller drove
 
 
 FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
+# Fields a CSV, bag or checkpoint recorded before they existed lacks; such a record reads them as this default.
+OPTIONAL_FIELDS = {
+    f.name: f.default for f in dataclasses.fields(EpisodeMetrics) if f.default is not dataclasses.MISSING
+}
 
 
 def write_metrics_csv(metrics: list[EpisodeMetrics], path: Path) -> None:

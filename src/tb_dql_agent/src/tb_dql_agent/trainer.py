@@ -97,7 +97,7 @@ class Trainer:
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
         self.env.set_goal(self.task.current_goal())
         self.violations.reset()
-        goals = violations = steps = assisted = takeovers = 0
+        goals = violations = steps = assisted = takeovers = assisted_goals = 0
         was_assisted = False
         assigned = 1
         episode_return = 0.0
@@ -118,6 +118,7 @@ class Trainer:
             steps += 1
             if outcome.goal_reached:
                 goals += 1
+                assisted_goals += step.assisted
                 assigned += 1
                 self.env.set_goal(self.task.current_goal())
             if step.assisted:
@@ -165,6 +166,7 @@ class Trainer:
             seed=cfg.run.seed,
             assisted_steps=assisted,
             takeovers=takeovers,
+            assisted_goals=assisted_goals,
         )
         self.metrics.append(m)
         return m

@@ -74,7 +74,7 @@ class MetricsPublisher:
         wall = time.monotonic() - self.wall
         rospy.loginfo(
             "episode %d: steps %d goals %d (total %d) violations %d eps %.3f goal rate %.3f takeovers %d "
-            "(DWA steps %d) steps/s %.0f",
+            "(DWA steps %d, goals %d) steps/s %.0f",
             m.episode,
             m.steps,
             m.goals,
@@ -84,6 +84,7 @@ class MetricsPublisher:
             m.goal_rate,
             m.takeovers,
             m.assisted_steps,
+            m.assisted_goals,
             (m.env_steps - self.steps) / wall if wall > 0 else 0.0,
         )
 
