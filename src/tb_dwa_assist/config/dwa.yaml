@@ -1,6 +1,9 @@
 # DWA arbiter parameters. planner: the paper's Table 2 (ROS's stock DWA defaults); robot: what a TurtleBot3 Burger
 # can execute. Samples are drawn from the intersection, so no command exceeds the robot (docs/method.md).
 takeover_distance: 0.17    # m: the DWA drives when the closest scan return is this close (paper §3.4)
+release_margin: 0.05       # m: it hands back once the closest return is beyond takeover_distance + this (0.22 m) ...
+release_scans: 2           # ... for this many scans in a row (one noisy minimum above it is not enough)
+max_assist_steps: 50       # after this many DWA steps (10 s) it hands back on the paper's rule alone (0: never)
 planner: {min_v: 0.0, max_v: 0.55, max_w: 1.0, acc_v: 2.5, acc_w: 3.2}
 robot: {min_v: 0.0, max_v: 0.22, max_w: 2.84, acc_v: 2.5, acc_w: 3.2}
 period: 0.2                # s: one DQN step
@@ -8,14 +11,14 @@ horizon: 1.7               # s of arc simulated per sample
 dt: 0.1                    # s between arc samples
 v_samples: 20
 w_samples: 40
-c1: 1.0                    # eq. 3: G = c1 (c2 heading + c3 dist + c4 velocity); c2..c4 = Fox et al.'s 2, 0.2, 0.2
-c2: 2.0
-c3: 0.2
-c4: 0.2
+c1: 1.0                    # eq. 3: G = c1 (c2 heading + c3 dist + c4 velocity); Fox et al.'s c2..c4 are 2, 0.2, 0.2
+c2: 1.0                    # heading
+c3: 1.0                    # clearance at the wall: it fades to 0 as the robot's own gap grows to clearance_cap
+c4: 0.2                    # velocity
 robot_radius: 0.105        # m: the body disc
 sensor_x: -0.032           # m: the LiDAR, forward of base_footprint
-sensor_clearance: 0.135    # m kept clear around the LiDAR: the DQN's 0.13 m collision test plus 5 mm
-clearance_cap: 0.3         # m: gaps above this score the same
+sensor_clearance: 0.14     # m kept clear around the LiDAR on the (noisy, conservative) field: see docs/method.md
+clearance_cap: 0.3         # m: gaps above this score the same (each arc scores its mean gap ahead of the robot)
 inflation: 0.14            # m: A* keeps the robot centre this far from occupied cells
 lookahead: 0.4             # m along the A* path
 path_clearance: 0.35       # m: A* pays extra for cells closer than this to an obstacle
@@ -37,4 +40,5 @@ recovery_time: 1.0         # s of turning once stuck
 backup_speed: 0.05         # m/s reversing when already inside the clearance (0: never reverse)
 rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
+backup_margin: 0.02        # m beyond the clearance a back-up goes on to, once started
 sync_to_clock: true        # lockstep: decide on the scan stamped "now" (false on a robot)

@@ -27,15 +27,6 @@ std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double s
   return pts;
 }
 
-Takeover::Decision Takeover::update(double closest) {
-  Decision d;
-  d.dwa = closest <= distance_ + 1e-6;  // the scan is float32: 0.17 must count as 0.17
-  d.new_takeover = d.dwa && !in_charge_;
-  if (d.new_takeover) ++takeovers_;
-  in_charge_ = d.dwa;
-  return d;
-}
-
 const char* modeName(AssistMode mode) {
   switch (mode) {
     case AssistMode::kPlan:
@@ -65,6 +56,7 @@ bool AssistController::reachable(Point from, Point to) const {
 void AssistController::restartProgress() {
   stuck_.reset();
   recovery_until_ = 0.0;
+  backing_up_ = false;
 }
 
 void AssistController::reset() {
@@ -79,12 +71,18 @@ AssistCommand AssistController::command(const AssistInput& in) {
   Point target = in.target;
   const DwaConfig& c = planner_.config();
   ObstacleField field({pose.x, pose.y}, params_.local_radius, params_.local_resolution);
-  field.addMap(map_);
-  field.addPoints(scanPoints(in.scan, pose, c.footprint.sensor_x));
+  const std::vector<Point> returns = scanPoints(in.scan, pose, c.footprint.sensor_x);
+  field.addMap(map_, returns);
+  field.addPoints(returns);
   field.build();
-  if (const auto back = backUpCommand(pose, field, c.footprint, params_.backup_speed, params_.backup_check, c.dt)) {
-    out.mode = AssistMode::kRecovery;  // backing out of the clearance: no forward arc can leave it
-    out.cmd = Velocity{back->v, 0.0};
+  // Once backing out of the clearance, go on until a margin beyond it: stopping on its edge leaves the next noisy
+  // scan to put the robot back inside.
+  const double below = backing_up_ ? params_.backup_margin : 0.0;
+  const auto back = backUpCommand(pose, field, c.footprint, params_.backup_speed, params_.backup_check, c.dt, below);
+  backing_up_ = back.has_value();
+  if (back) {
+    out.mode = AssistMode::kRecovery;  // facing the obstacle inside the clearance: straight back leads out
+    out.cmd = *back;
     return out;
   }
   if (in.now < recovery_until_) {  // keep turning toward free space for a while once stuck
@@ -100,6 +98,12 @@ AssistCommand AssistController::command(const AssistInput& in) {
     out.no_path = !path_;
     if (path_)
       target = lookaheadPoint(*path_, {pose.x, pose.y}, params_.lookahead, &inflated_, params_.inflation + 0.03);
+  }
+  if (!in.has_goal) {
+    // No goal to make progress on: the way to hand back is away from the closest obstacle, not on through it.
+    const Point away = field.awayFrom(
+        {pose.x + c.footprint.sensor_x * std::cos(pose.yaw), pose.y + c.footprint.sensor_x * std::sin(pose.yaw)});
+    if (away.x != 0.0 || away.y != 0.0) target = {pose.x + away.x, pose.y + away.y};
   }
   out.steered = target;
   if (in.rotate_first && params_.rotate_threshold > 0.0) {
@@ -119,8 +123,11 @@ AssistCommand AssistController::command(const AssistInput& in) {
   }
   rotate_sign_ = 0.0;
   out.plan = planner_.plan(pose, in.current, target, field);
-  // Progress is judged on the final target: the look-ahead point moves with the robot.
-  const bool stuck = in.has_goal && stuck_.update(in.now, std::hypot(in.target.x - pose.x, in.target.y - pose.y));
+  // Progress is judged on the final target (the look-ahead point moves with the robot), along the path when there
+  // is one: in the maze the way home first leads away from it.
+  const double to_go =
+      path_ ? remainingLength(*path_, {pose.x, pose.y}) : std::hypot(in.target.x - pose.x, in.target.y - pose.y);
+  const bool stuck = in.has_goal && stuck_.update(in.now, to_go);
   if (!out.plan->found || stuck) {
     std::vector<double> ranges(in.scan.ranges, in.scan.ranges + in.scan.count);
     const Velocity rec = recoveryCommand(ranges.data(), int(ranges.size()), in.scan.angle_min, in.scan.angle_increment,

@@ -77,9 +77,9 @@ bool lineOfSight(const Grid& grid, Point a, Point b, double skip) {
   return true;
 }
 
-Point lookaheadPoint(const std::vector<Point>& path, Point position, double lookahead, const Grid* inflated,
-                     double start_clearance) {
-  if (path.empty()) return position;
+namespace {
+
+size_t closestIndex(const std::vector<Point>& path, Point position) {
   size_t closest = 0;
   double best = 1e18;
   for (size_t i = 0; i < path.size(); ++i) {
@@ -89,6 +89,23 @@ Point lookaheadPoint(const std::vector<Point>& path, Point position, double look
       closest = i;
     }
   }
+  return closest;
+}
+
+}  // namespace
+
+double remainingLength(const std::vector<Point>& path, Point position) {
+  if (path.empty()) return 0.0;
+  const size_t closest = closestIndex(path, position);
+  double length = distance(position, path[closest]);
+  for (size_t i = closest + 1; i < path.size(); ++i) length += distance(path[i - 1], path[i]);
+  return length;
+}
+
+Point lookaheadPoint(const std::vector<Point>& path, Point position, double lookahead, const Grid* inflated,
+                     double start_clearance) {
+  if (path.empty()) return position;
+  const size_t closest = closestIndex(path, position);
   size_t chosen = std::min(closest + 1, path.size() - 1);
   for (size_t i = closest; i < path.size(); ++i) {
     if (distance(path[i], position) > lookahead) break;

@@ -5,26 +5,60 @@
 
 namespace tb_dwa_assist {
 
+namespace {
+
+// Footprint discs closer to their obstacles than this (cosine) set off toward them (about 6 degrees: the field's
+// central differences on noisy scan points tilt a wall's normal by a few degrees).
+constexpr double kTowardCosine = -0.1;
+
+struct Disc {
+  double offset;  // centre, forward of base_footprint
+  double gap;
+};
+
+Disc bindingDisc(const Pose2D& p, const ObstacleField& field, const Footprint& fp) {
+  Disc d{0.0, field.distance({p.x, p.y}) - fp.radius};
+  if (fp.sensor_radius > 0.0) {
+    const Point sensor{p.x + fp.sensor_x * std::cos(p.yaw), p.y + fp.sensor_x * std::sin(p.yaw)};
+    const double gap = field.distance(sensor) - fp.sensor_radius;
+    if (gap < d.gap) d = {fp.sensor_x, gap};
+  }
+  return d;
+}
+
+}  // namespace
+
 double headingScore(const Trajectory& traj, const Point& target) {
   const Pose2D& end = traj.poses.empty() ? traj.start : traj.poses.back();
   const double error = wrapAngle(std::atan2(target.y - end.y, target.x - end.x) - end.yaw);
   return 1.0 - std::abs(error) / M_PI;
 }
 
-double gapAt(const Pose2D& p, const ObstacleField& field, const Footprint& fp) {
-  double gap = field.distance({p.x, p.y}) - fp.radius;
-  if (fp.sensor_radius > 0.0) {
-    const Point sensor{p.x + fp.sensor_x * std::cos(p.yaw), p.y + fp.sensor_x * std::sin(p.yaw)};
-    gap = std::min(gap, field.distance(sensor) - fp.sensor_radius);
-  }
-  return gap;
+double gapAt(const Pose2D& p, const ObstacleField& field, const Footprint& fp) { return bindingDisc(p, field, fp).gap; }
+
+double outwardCosine(const Pose2D& p, const Velocity& vel, const ObstacleField& field, const Footprint& fp) {
+  const double offset = bindingDisc(p, field, fp).offset;
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  const Point centre{p.x + offset * c, p.y + offset * s};
+  // A point `offset` ahead of the wheel axle moves with v along the heading plus w * offset across it.
+  const Point rate{vel.v * c - vel.w * offset * s, vel.v * s + vel.w * offset * c};
+  const Point away = field.awayFrom(centre);
+  const double speed = std::hypot(rate.x, rate.y);
+  return speed > 1e-12 ? (rate.x * away.x + rate.y * away.y) / speed : 0.0;
 }
 
-Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint) {
+Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint, double cap) {
   Clearance c;
   const double start_gap = gapAt(traj.start, field, footprint);
+  // Within a cell of the clearance the field cannot tell a few millimetres: a sample may read up to a cell
+  // deeper than the start without counting as contact, so an arc along a wall is not refused for the grid's
+  // steps; an arc that sets off toward the obstacle is refused instead.
+  const double cell = field.resolution();
+  const bool near = start_gap < cell;
+  const double floor = near ? std::min(0.0, start_gap - cell) : 0.0;
+  if (near && outwardCosine(traj.start, traj.vel, field, footprint) < kTowardCosine) c.distance_to_hit = 0.0;
   c.min_gap = start_gap;
-  double travelled = 0.0, end_gap = start_gap;
+  double travelled = 0.0, sum = 0.0;
   Point prev{traj.start.x, traj.start.y};
   for (const auto& p : traj.poses) {
     const double before = travelled;
@@ -32,24 +66,15 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, con
     prev = {p.x, p.y};
     const double gap = gapAt(p, field, footprint);
     c.min_gap = std::min(c.min_gap, gap);
-    end_gap = gap;
-    // Free at the start: the first sample in contact. Touching already: any sample deeper than the start.
-    const bool contact = start_gap > 0.0 ? gap < 0.0 : gap < start_gap - 1e-9;
-    if (contact && c.distance_to_hit >= 1e9) c.distance_to_hit = before;  // only the distance up to the last free one
+    sum += std::min(gap, cap);
+    if (gap < floor && c.distance_to_hit >= 1e9) c.distance_to_hit = before;  // up to the last free sample
   }
-  // Touching, a translating arc must set off away from the obstacle and end farther out than it started (the
-  // field is quantised and reads 0 inside obstacles, so it cannot see a millimetre deeper). Rotations are judged by
-  // the samples alone: they keep the body disc in place but swing the sensor disc.
-  if (start_gap <= 0.0 && std::abs(traj.vel.v) > 1e-9) {
-    const Point away = field.awayFrom({traj.start.x, traj.start.y});
-    const double sign = traj.vel.v > 0 ? 1.0 : -1.0;
-    const double outward = sign * (std::cos(traj.start.yaw) * away.x + std::sin(traj.start.yaw) * away.y);
-    if (outward < 0.2 || end_gap <= start_gap + 1e-9) c.distance_to_hit = 0.0;
-  }
+  // The start is where the robot is whatever it does: only the samples ahead tell arcs apart.
+  c.mean_gap = traj.poses.empty() ? std::min(start_gap, cap) : sum / double(traj.poses.size());
   return c;
 }
 
-double clearanceScore(const Clearance& c, double cap) { return std::clamp(c.min_gap, 0.0, cap) / cap; }
+double clearanceScore(const Clearance& c, double cap) { return 0.5 + 0.5 * std::clamp(c.mean_gap, -cap, cap) / cap; }
 
 double velocityScore(const Velocity& vel, double max_v) {
   return max_v > 0 ? std::clamp(vel.v / max_v, 0.0, 1.0) : 0.0;

@@ -31,7 +31,7 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
     Candidate cand;
     cand.vel = vel;
     const Trajectory traj = simulateArc(pose, vel, c.horizon, c.dt);
-    cand.gap = clearanceAlong(traj, field, c.footprint);
+    cand.gap = clearanceAlong(traj, field, c.footprint, c.clearance_cap);
     cand.admissible = admissible(vel, cand.gap, std::min(c.planner.acc_v, c.robot.acc_v), c.period);
     cand.heading = headingScore(traj, target);
     cand.clearance = clearanceScore(cand.gap, c.clearance_cap);
@@ -49,11 +49,15 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
     }
   }
   auto norm = [&](double x, int i) { return hi[i] - lo[i] > 1e-12 ? (x - lo[i]) / (hi[i] - lo[i]) : 0.0; };
+  // Normalised, the clearance term would weigh as much a centimetre's difference in open space as at a wall: its
+  // weight grows from 0 at clearance_cap to c3 where the robot touches its clearance.
+  const double proximity = 1.0 - std::clamp(gapAt(pose, field, c.footprint), 0.0, c.clearance_cap) / c.clearance_cap;
+  const double c3 = c.c3 * proximity;
   double best = -1e18;
   for (size_t i = 0; i < result.candidates.size(); ++i) {
     auto& cand = result.candidates[i];
     if (!cand.admissible) continue;
-    cand.score = c.c1 * (c.c2 * norm(cand.heading, 0) + c.c3 * norm(cand.clearance, 1) + c.c4 * norm(cand.velocity, 2));
+    cand.score = c.c1 * (c.c2 * norm(cand.heading, 0) + c3 * norm(cand.clearance, 1) + c.c4 * norm(cand.velocity, 2));
     if (cand.score > best) {
       best = cand.score;
       result.best = static_cast<int>(i);

@@ -108,7 +108,11 @@ tb::ArbiterParams loadParams(const ros::NodeHandle& pnh) {
 class Arbiter {
  public:
   Arbiter(ros::NodeHandle& nh, const tb::ArbiterParams& params)
-      : nh_(nh), p_(params), tf_listener_(tf_buffer_), takeover_(params.takeover_distance), assist_(params) {
+      : nh_(nh),
+        p_(params),
+        tf_listener_(tf_buffer_),
+        takeover_(params.takeover_distance, params.hand_back),
+        assist_(params) {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
     candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
@@ -262,7 +266,10 @@ class Arbiter {
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
     } else if (const tb::Takeover::Decision d = takeover_.update(closest); d.dwa) {
       if (d.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
-      state.reason = "closest " + std::to_string(closest) + " <= " + std::to_string(p_.takeover_distance);
+      state.reason = d.new_takeover || closest <= p_.takeover_distance
+                         ? "closest " + std::to_string(closest) + " <= " + std::to_string(p_.takeover_distance)
+                         : "handing back once closest > " + std::to_string(p_.takeover_distance + p_.hand_back.margin) +
+                               " for " + std::to_string(p_.hand_back.scans) + " scans";
       const tb::AssistCommand c = assist(*pose, goal_ ? *goal_ : aheadOf(*pose), goal_.has_value(), false);
       state.controller = controllerOf(c.mode);
       out = twist(c.cmd);

@@ -1,6 +1,7 @@
 #include "tb_dwa_assist/obstacles.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace tb_dwa_assist {
 
@@ -10,12 +11,28 @@ ObstacleField::ObstacleField(Point centre, double radius, double resolution)
             Point{centre.x - radius, centre.y - radius}),
       radius_(radius) {}
 
-void ObstacleField::addMap(const Grid& map) {
+void ObstacleField::addMap(const Grid& map, const std::vector<Point>& seen) {
   if (map.empty()) return;
+  // The map cells the window covers, with a margin of one, flagged where the scan saw something.
+  const Cell lo = map.toCell(grid_.toWorld({0, 0})),
+             hi = map.toCell(grid_.toWorld({grid_.width() - 1, grid_.height() - 1}));
+  const int w = hi.x - lo.x + 3, h = hi.y - lo.y + 3;
+  std::vector<uint8_t> scanned(static_cast<std::size_t>(w) * h, 0);
+  for (const auto& p : seen) {
+    const Cell c = map.toCell(p);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = c.x + dx - lo.x + 1, y = c.y + dy - lo.y + 1;
+        if (x >= 0 && y >= 0 && x < w && y < h) scanned[static_cast<std::size_t>(y) * w + x] = 1;
+      }
+    }
+  }
   for (int y = 0; y < grid_.height(); ++y) {
     for (int x = 0; x < grid_.width(); ++x) {
       const Cell local{x, y};
       const Cell in_map = map.toCell(grid_.toWorld(local));
+      const int sx = in_map.x - lo.x + 1, sy = in_map.y - lo.y + 1;
+      if (sx >= 0 && sy >= 0 && sx < w && sy < h && scanned[static_cast<std::size_t>(sy) * w + sx]) continue;
       if (map.inside(in_map) && map.occupied(in_map)) {
         grid_.set(local, true);
         any_ = true;

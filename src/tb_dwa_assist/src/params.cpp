@@ -54,6 +54,7 @@ const std::map<std::string, Real>& reals() {
     non_negative("min_turn", [](ArbiterParams& p) -> double& { return p.dwa.min_turn; });
     // 0: the DWA never takes over (DQL alone; the arbiter still drives home)
     non_negative("takeover_distance", [](ArbiterParams& p) -> double& { return p.takeover_distance; });
+    non_negative("release_margin", [](ArbiterParams& p) -> double& { return p.hand_back.margin; });
     non_negative("inflation", [](ArbiterParams& p) -> double& { return p.inflation; });
     positive("lookahead", [](ArbiterParams& p) -> double& { return p.lookahead; });
     non_negative("path_clearance", [](ArbiterParams& p) -> double& { return p.path_clearance; });
@@ -69,6 +70,7 @@ const std::map<std::string, Real>& reals() {
     non_negative("recovery_time", [](ArbiterParams& p) -> double& { return p.recovery_time; });
     non_negative("backup_speed", [](ArbiterParams& p) -> double& { return p.backup_speed; });
     positive("backup_check", [](ArbiterParams& p) -> double& { return p.backup_check; });
+    non_negative("backup_margin", [](ArbiterParams& p) -> double& { return p.backup_margin; });
     non_negative("rotate_threshold", [](ArbiterParams& p) -> double& { return p.rotate_threshold; });
     return t;
   }();
@@ -79,6 +81,8 @@ const std::map<std::string, Integer>& integers() {
   static const std::map<std::string, Integer> table = {
       {"v_samples", {[](ArbiterParams& p) -> int& { return p.dwa.v_samples; }, 1, "an integer >= 1"}},
       {"w_samples", {[](ArbiterParams& p) -> int& { return p.dwa.w_samples; }, 1, "an integer >= 1"}},
+      {"release_scans", {[](ArbiterParams& p) -> int& { return p.hand_back.scans; }, 1, "an integer >= 1"}},
+      {"max_assist_steps", {[](ArbiterParams& p) -> int& { return p.hand_back.max_steps; }, 0, "an integer >= 0"}},
       {"occupied_threshold",
        {[](ArbiterParams& p) -> int& { return p.occupied_threshold; }, 1, "an integer in [1, 100]"}},
   };
@@ -177,6 +181,7 @@ void validate(const ArbiterParams& p) {
     throw std::invalid_argument("parameter 'dt' (" + std::to_string(p.dwa.dt) + ") exceeds 'horizon' (" +
                                 std::to_string(p.dwa.horizon) + ")");
   DwaPlanner check(p.dwa);  // the planner's own checks (a window that can sample nothing, ...)
+  static_cast<void>(Takeover(p.takeover_distance, p.hand_back));  // the hand-back rule's own checks
 }
 
 }  // namespace tb_dwa_assist

@@ -107,6 +107,9 @@ PYBIND11_MODULE(_core, m) {
           },
           py::arg("params"), "From config/dwa.yaml's mapping; unknown keys and bad values are a ValueError.")
       .def_readonly("takeover_distance", &tb::ArbiterParams::takeover_distance)
+      .def_property_readonly("release_margin", [](const tb::ArbiterParams& p) { return p.hand_back.margin; })
+      .def_property_readonly("release_scans", [](const tb::ArbiterParams& p) { return p.hand_back.scans; })
+      .def_property_readonly("max_assist_steps", [](const tb::ArbiterParams& p) { return p.hand_back.max_steps; })
       .def_readonly("home_tolerance", &tb::ArbiterParams::home_tolerance)
       .def_readonly("home_timeout", &tb::ArbiterParams::home_timeout)
       .def_readonly("no_sensor_abort", &tb::ArbiterParams::no_sensor_abort)
@@ -126,7 +129,11 @@ PYBIND11_MODULE(_core, m) {
       py::arg("ranges"), py::arg("range_min"), py::arg("range_max"));
 
   py::class_<tb::Takeover>(m, "Takeover")
-      .def(py::init<double>(), py::arg("distance"))
+      .def(py::init([](double distance) { return tb::Takeover(distance, tb::ArbiterParams{}.hand_back); }),
+           py::arg("distance"), "The paper's takeover distance, ArbiterParams' default hand-back rule.")
+      .def_static(
+          "from_params", [](const tb::ArbiterParams& p) { return tb::Takeover(p.takeover_distance, p.hand_back); },
+          py::arg("params"), "takeover_distance and the hand-back rule (release_margin, ...) of `params`.")
       .def(
           "update",
           [](tb::Takeover& t, double closest) {
@@ -137,7 +144,10 @@ PYBIND11_MODULE(_core, m) {
           py::arg("closest"), "(the DWA drives this step, a new takeover)")
       .def("reset", &tb::Takeover::reset)
       .def_property_readonly("takeovers", &tb::Takeover::takeovers)
-      .def_property_readonly("dwa_in_charge", &tb::Takeover::dwaInCharge);
+      .def_property_readonly("dwa_in_charge", &tb::Takeover::dwaInCharge)
+      .def_property_readonly("distance", &tb::Takeover::distance)
+      .def_property_readonly("release_distance",
+                             [](const tb::Takeover& t) { return t.distance() + t.handBack().margin; });
 
   py::class_<tb::AssistController>(m, "AssistController")
       .def(py::init<const tb::ArbiterParams&>(), py::arg("params"))

@@ -15,11 +15,20 @@ bool StuckDetector::update(double t, double d) {
 }
 
 std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
-                                      double speed, double duration, double dt) {
-  if (speed <= 0.0 || gapAt(pose, field, footprint) > 0.0) return std::nullopt;
+                                      double speed, double duration, double dt, double below) {
+  const double start_gap = gapAt(pose, field, footprint);
+  if (speed <= 0.0 || start_gap > below) return std::nullopt;
   const Velocity back{-speed, 0.0};
-  const Clearance c = clearanceAlong(simulateArc(pose, back, duration, dt), field, footprint);
-  if (c.distance_to_hit < 1e9) return std::nullopt;
+  // Straight back must lead out: set off away from the obstacle (not along it, where turning away is the way out),
+  // never read a cell deeper than the start, and end farther out.
+  if (outwardCosine(pose, back, field, footprint) < 0.2) return std::nullopt;
+  const Trajectory traj = simulateArc(pose, back, duration, dt);
+  double end_gap = start_gap;
+  for (const auto& p : traj.poses) {
+    end_gap = gapAt(p, field, footprint);
+    if (end_gap < start_gap - field.resolution()) return std::nullopt;
+  }
+  if (end_gap <= start_gap + 1e-9) return std::nullopt;
   return back;
 }
 

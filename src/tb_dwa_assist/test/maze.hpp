@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 #include "tb_dwa_assist/grid.hpp"
 
@@ -10,6 +11,17 @@ namespace tb_dwa_assist::test {
 struct Box {
   double cx, cy, sx, sy;
 };
+
+// The outer walls as 5 cm boxes outside the bounds, the interior walls, the router enclosure and, as its bounding
+// box, the parked robot (a 0.105 m circle at (1.6, 1.75) in the world).
+inline const std::vector<Box>& mazeBoxes() {
+  static const std::vector<Box> boxes = {
+      {1.35, -0.525, 3.9, 0.05}, {1.35, 2.275, 3.9, 0.05}, {-0.525, 0.875, 0.05, 2.9}, {3.275, 0.875, 0.05, 2.9},
+      {1.0, 0.35, 0.05, 1.7},    {2.2, 1.425, 0.05, 1.65}, {3.15, 0.9, 0.15, 0.25},    {2.9, 0.9, 0.1, 0.6},
+      {3.1, 1.25, 0.3, 0.1},     {3.1, 0.55, 0.3, 0.1},    {1.6, 1.75, 0.21, 0.21},
+  };
+  return boxes;
+}
 
 inline void fillBox(Grid& g, const Box& b) {
   for (int y = 0; y < g.height(); ++y) {
@@ -23,12 +35,7 @@ inline void fillBox(Grid& g, const Box& b) {
 inline Grid mazeGrid(double resolution = 0.05) {
   Grid g(static_cast<int>(std::round(3.85 / resolution)), static_cast<int>(std::round(2.85 / resolution)), resolution,
          {-0.55, -0.55});
-  const Box boxes[] = {
-      {1.35, -0.525, 3.9, 0.05}, {1.35, 2.275, 3.9, 0.05}, {-0.525, 0.875, 0.05, 2.9}, {3.275, 0.875, 0.05, 2.9},
-      {1.0, 0.35, 0.05, 1.7},    {2.2, 1.425, 0.05, 1.65}, {3.15, 0.9, 0.15, 0.25},    {2.9, 0.9, 0.1, 0.6},
-      {3.1, 1.25, 0.3, 0.1},     {3.1, 0.55, 0.3, 0.1},    {1.6, 1.75, 0.21, 0.21},
-  };
-  for (const auto& b : boxes) fillBox(g, b);
+  for (const auto& b : mazeBoxes()) fillBox(g, b);
   return g;
 }
 

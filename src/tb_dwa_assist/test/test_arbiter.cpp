@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "maze.hpp"
@@ -70,17 +71,52 @@ TEST(Takeover, ThePapersRuleAtSeventeenCentimetresCountingRuns) {
   const auto second = t.update(0.16);
   EXPECT_TRUE(second.dwa);
   EXPECT_FALSE(second.new_takeover);
-  EXPECT_FALSE(t.update(0.18).dwa);  // hands back on the first scan above the distance
-  EXPECT_TRUE(t.update(0.15).new_takeover);
-  EXPECT_EQ(t.takeovers(), 2u);
+  EXPECT_EQ(t.takeovers(), 1u);
   t.reset();
   EXPECT_FALSE(t.dwaInCharge());
+  EXPECT_TRUE(t.update(0.15).new_takeover);
+  EXPECT_EQ(t.takeovers(), 2u);
+}
+
+TEST(Takeover, HandsBackOnlyOnceClearOfTheReleaseDistanceForConsecutiveScans) {
+  const HandBack rule{0.05, 2, 0};
+  Takeover t(0.17, rule);
+  ASSERT_TRUE(t.update(0.16).new_takeover);
+  EXPECT_TRUE(t.update(0.18).dwa);  // above 0.17 but within the release distance (0.22): the DWA keeps driving
+  EXPECT_TRUE(t.update(0.23).dwa);  // one scan beyond it
+  EXPECT_TRUE(t.update(0.21).dwa);  // a noisy minimum back within: the count starts over
+  EXPECT_TRUE(t.update(0.23).dwa);
+  const auto back = t.update(0.24);  // the second in a row
+  EXPECT_FALSE(back.dwa);
+  EXPECT_FALSE(t.update(0.19).dwa);  // the DQN drives again until the paper's rule fires
+  EXPECT_TRUE(t.update(0.17).new_takeover);
+  EXPECT_EQ(t.takeovers(), 2u);
+}
+
+TEST(Takeover, AfterMaxAssistStepsThePapersRuleHandsBack) {
+  Takeover t(0.17, HandBack{0.05, 2, 3});
+  ASSERT_TRUE(t.update(0.16).dwa);
+  EXPECT_TRUE(t.update(0.19).dwa);
+  EXPECT_TRUE(t.update(0.19).dwa);
+  EXPECT_FALSE(t.update(0.19).dwa);  // 3 DWA steps driven, above 0.17: the DQN's turn
+  ASSERT_TRUE(t.update(0.12).new_takeover);
+  EXPECT_TRUE(t.update(0.15).dwa);
+  EXPECT_TRUE(t.update(0.16).dwa);
+  EXPECT_TRUE(t.update(0.165).dwa);  // past the limit but still within 0.17: the paper's rule keeps the DWA
+}
+
+TEST(Takeover, BadRulesAreClearErrors) {
+  EXPECT_THROW(Takeover(-0.1), std::invalid_argument);
+  EXPECT_THROW(Takeover(0.17, HandBack{0.05, 0, 50}), std::invalid_argument);
+  EXPECT_THROW(Takeover(0.17, HandBack{-0.01, 2, 50}), std::invalid_argument);
+  EXPECT_NO_THROW(Takeover(0.0));  // 0: the DWA never takes over
 }
 
 TEST(Assist, NearAWallItDrivesNoFasterThanItCanStopBeforeContact) {
   AssistController c{ArbiterParams{}};
-  // the wall 0.16 m from the LiDAR, the target beyond it: 2.5 cm outside the LiDAR disc's 0.135 m
-  const WallScan s = wallAhead(0.16);
+  // the wall 0.17 m from the LiDAR, the target beyond it: 3 cm outside the LiDAR disc's 0.14 m (0.16 m, the old
+  // case, is inside it now as the field reads it)
+  const WallScan s = wallAhead(0.17);
   const AssistCommand cmd = c.command(at({0, 0, 0}, s.view(), {2.0, 0.0}));
   ASSERT_EQ(cmd.mode, AssistMode::kPlan);
   ASSERT_TRUE(cmd.plan && cmd.plan->found);
@@ -99,6 +135,28 @@ TEST(Assist, InsideTheClearanceItBacksOut) {
   EXPECT_EQ(cmd.mode, AssistMode::kRecovery);
   EXPECT_LT(cmd.cmd.v, 0.0);
   EXPECT_EQ(cmd.cmd.w, 0.0);
+}
+
+TEST(Assist, OnceBackingOutItGoesOnToAMarginBeyondTheClearance) {
+  const ArbiterParams p;
+  const double edge = p.dwa.footprint.sensor_radius + 0.016;  // just outside, as the field reads it (1.4 cells)
+  AssistController c{p};
+  // Clear by a few millimetres: nothing to back out of.
+  EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(edge + 0.005).view(), {2.0, 0.0})).mode, AssistMode::kPlan);
+  // Inside: it backs out, and goes on while less than backup_margin beyond the edge.
+  EXPECT_LT(c.command(at({0, 0, 0}, wallAhead(edge - 0.01).view(), {2.0, 0.0})).cmd.v, 0.0);
+  EXPECT_LT(c.command(at({0, 0, 0}, wallAhead(edge + 0.005).view(), {2.0, 0.0})).cmd.v, 0.0);
+  EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(edge + p.backup_margin + 0.01).view(), {2.0, 0.0})).mode,
+            AssistMode::kPlan);
+}
+
+TEST(Assist, WithoutAGoalItSteersAwayFromTheClosestObstacle) {
+  AssistController c{ArbiterParams{}};
+  const WallScan s = wallAhead(0.25);
+  AssistInput in = at({0, 0, 0}, s.view(), {1.0, 0.0});  // the point ahead, through the wall
+  in.has_goal = false;
+  const AssistCommand cmd = c.command(in);
+  EXPECT_LT(cmd.steered.x, -0.5);  // away from the wall, not on through it
 }
 
 TEST(Assist, InOpenSpaceItPlansTowardTheTarget) {

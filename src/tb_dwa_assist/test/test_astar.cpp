@@ -66,3 +66,23 @@ TEST(AStar, AStartInsideInflationClimbsOutButNeverCrossesTheWall) {
   for (const auto& p : *path) top = std::max(top, p.y);
   EXPECT_GT(top, 1.2);  // around the top of wall_a, not through it
 }
+
+TEST(AStar, RemainingLengthFollowsThePathNotTheStraightLine) {
+  // From the bottom of the middle corridor home: up beside wall_a, over it, down. The first stretch moves away from
+  // (0, 0) but shortens what remains along the path.
+  const Grid map = test::mazeGrid();
+  const Grid inflated = map.inflated(0.14);
+  const auto clearance = map.distanceField();
+  const auto path = planPath(inflated, {1.2, 0.0}, {0.0, 0.0}, PathCost{&clearance, 0.35, 5.0});
+  ASSERT_TRUE(path.has_value());
+  const double at_start = remainingLength(*path, {1.2, 0.0});
+  // Half a metre along the path: farther from home in a straight line, half a metre nearer along the path.
+  double along = 0.0;
+  std::size_t k = 1;
+  for (; k < path->size() && along < 0.5; ++k) along += distance((*path)[k - 1], (*path)[k]);
+  const Point ahead = (*path)[k - 1];
+  EXPECT_GT(distance(ahead, {0.0, 0.0}), distance({1.2, 0.0}, {0.0, 0.0}));
+  EXPECT_NEAR(remainingLength(*path, ahead), at_start - along, 0.06);
+  EXPECT_NEAR(remainingLength(*path, path->back()), 0.0, 1e-12);
+  EXPECT_EQ(remainingLength({}, {1.0, 1.0}), 0.0);
+}

@@ -62,3 +62,39 @@ TEST(Critics, SensorDiscSwingsWhenTurningInPlace) {
   EXPECT_LT(gapAt({0, 0, 0.0}, f, burger), 0.0);   // LiDAR between centre and wall: 0.128 m
   EXPECT_GT(gapAt({0, 0, 0.0}, f, Footprint{}), 0.0);
 }
+
+TEST(Critics, ClearanceScoresTheArcsFutureSoMovingAwayScoresHigher) {
+  // Parallel to a wall 0.2 m to the left: every arc starts with the same gap, so only the samples ahead can rank
+  // them (the smallest gap with the start included scored them all alike).
+  ObstacleField f = wallAt(0.2);
+  const Footprint body{};
+  const Pose2D along{0, 0, M_PI / 2};
+  const Clearance away = clearanceAlong(simulateArc(along, {0.2, 0.5}, 1.7, 0.1), f, body, 0.3);
+  const Clearance straight = clearanceAlong(simulateArc(along, {0.2, 0.0}, 1.7, 0.1), f, body, 0.3);
+  const Clearance toward = clearanceAlong(simulateArc(along, {0.2, -0.5}, 1.7, 0.1), f, body, 0.3);
+  EXPECT_GT(clearanceScore(away, 0.3), clearanceScore(straight, 0.3) + 0.05);
+  EXPECT_GT(clearanceScore(straight, 0.3), clearanceScore(toward, 0.3) + 0.05);
+  EXPECT_NEAR(away.min_gap, straight.min_gap, 0.011);  // what the old score saw
+  EXPECT_NEAR(clearanceScore(straight, 0.3), 0.5 + 0.5 * straight.mean_gap / 0.3, 1e-12);
+}
+
+TEST(Critics, TouchingArcsThatKeepOrWidenTheGapStayAdmissible) {
+  // The body disc touching a wall on its left (gap 0 as the field reads it), facing along it.
+  ObstacleField f = wallAt(0.105 + 0.014);
+  const Footprint body{};
+  const Pose2D along{0, 0, M_PI / 2};
+  ASSERT_LE(gapAt(along, f, body), 0.0);
+  auto ok = [&](Velocity v) {
+    return admissible(v, clearanceAlong(simulateArc(along, v, 1.7, 0.1), f, body), 2.5, 0.2);
+  };
+  EXPECT_TRUE(ok({0.1, 0.0}));  // sliding along it
+  EXPECT_TRUE(ok({0.1, 0.6}));  // turning away from it (left: the wall is on the right)
+  // Heading into it by 0.3 rad: setting off toward it, however slowly.
+  const Pose2D into{0, 0, M_PI / 2 - 0.3};
+  auto ok_into = [&](Velocity v) {
+    return admissible(v, clearanceAlong(simulateArc(into, v, 1.7, 0.1), f, body), 2.5, 0.2);
+  };
+  EXPECT_FALSE(ok_into({0.1, 0.0}));
+  EXPECT_FALSE(ok_into({0.01, 0.0}));
+  EXPECT_TRUE(ok_into({0.0, 1.0}));  // turning out of it in place first
+}

@@ -4,6 +4,8 @@
 #include <random>
 
 #include "tb_dwa_assist/dwa.hpp"
+#include "tb_dwa_assist/params.hpp"
+#include "tb_dwa_assist/trajectory.hpp"
 
 using namespace tb_dwa_assist;
 
@@ -71,4 +73,31 @@ TEST(Dwa, DrivesTowardAnOpenTarget) {
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.cmd.v, 0.22, 1e-9);
   EXPECT_NEAR(r.cmd.w, 0.0, 0.05);
+}
+
+TEST(Dwa, ParallelToOrApproachingAWallItPicksAnArcThatMovesAway) {
+  // The arbiter's planner (LiDAR disc 0.14 m); a wall along x = 0.3 on the right, the target far ahead beside it.
+  const DwaConfig cfg = ArbiterParams{}.dwa;
+  DwaPlanner dwa{cfg};
+  ObstacleField field({0, 0}, 0.8, 0.01);
+  field.addPoints(wallPoints(0.3));
+  field.build();
+  struct Case {
+    double yaw, gap;  // heading, and the LiDAR disc's gap as the field reads it (1.4 cells under the truth)
+  };
+  // parallel to it on the clearance's edge (going straight on is admissible there); heading into it at 23 degrees
+  // 2 cm out
+  const Case cases[] = {{M_PI / 2, 0.0}, {M_PI / 2 - 0.4, 0.02}};
+  for (const Case& k : cases) {
+    const Pose2D pose{0.3 - 0.14 - k.gap - 0.014 - 0.032 * std::cos(k.yaw), 0.0, k.yaw};
+    const DwaResult r = dwa.plan(pose, {0.15, 0.0}, {0.1, 3.0}, field);
+    ASSERT_TRUE(r.found) << k.yaw;
+    const auto& best = r.candidates[static_cast<std::size_t>(r.best)];
+    EXPECT_GT(best.vel.w, 0.0) << k.yaw;  // to the left, off the wall
+    const Clearance straight =
+        clearanceAlong(simulateArc(pose, {0.15, 0.0}, cfg.horizon, cfg.dt), field, cfg.footprint, cfg.clearance_cap);
+    // Never closer by the end of the arc; approaching, farther from it along the whole arc than going straight on.
+    EXPECT_LE(arcPose(pose, best.vel, cfg.horizon).x, pose.x + 1e-9) << k.yaw;
+    if (k.yaw != M_PI / 2) EXPECT_GT(best.gap.mean_gap, straight.mean_gap + 0.005) << k.yaw;
+  }
 }

@@ -63,6 +63,23 @@ TEST(ObstacleField, PointsAndMapAreConservative) {
   EXPECT_DOUBLE_EQ(f.distance({5.0, 5.0}), 1.0);
 }
 
+TEST(ObstacleField, TheScanReplacesMapCellsWhereItHasReturns) {
+  // A map wall along the cells x in [0.2, 0.25): the true face at 0.23, which the map can only place at 0.2.
+  Grid map(20, 20, 0.05, {-0.5, -0.5});
+  for (int y = 0; y < 20; ++y) map.set({14, y}, true);
+  std::vector<Point> face;
+  for (double y = -0.3; y <= 0.3; y += 0.01) face.push_back({0.23, y});
+  ObstacleField seen({0, 0}, 0.4, 0.01), blind({0, 0}, 0.4, 0.01);
+  seen.addMap(map, face);
+  seen.addPoints(face);
+  seen.build();
+  blind.addMap(map);
+  blind.build();
+  EXPECT_NEAR(seen.distance({0.0, 0.0}), 0.23, 0.015);                         // where the scan sees the wall
+  EXPECT_NEAR(blind.distance({0.0, 0.0}), 0.20, 0.015);                        // the map's cell edge, without a scan
+  EXPECT_NEAR(seen.distance({0.0, 0.38}), blind.distance({0.0, 0.38}), 1e-9);  // no return there: the map counts
+}
+
 TEST(Stuck, DetectsNoProgressAndRecoversTowardFreeSpace) {
   StuckDetector s(3.0, 0.05);
   EXPECT_FALSE(s.update(0.0, 1.0));
@@ -98,4 +115,9 @@ TEST(Stuck, BacksOutOfTheClearanceOnlyWhenThatFreesTheRobot) {
   // Clear of everything: no reason to reverse; speed 0 disables it.
   EXPECT_FALSE(backUpCommand({0, 0, 0}, wall(0.6), burger, 0.05, 0.4, 0.1).has_value());
   EXPECT_FALSE(backUpCommand({0, 0, 0}, ahead, burger, 0.0, 0.4, 0.1).has_value());
+  // Once started, it goes on while the gap is within `below` of the clearance; beside the wall, never.
+  const auto just_out = wall(-0.032 + 0.135 + 0.014 + 0.01);
+  EXPECT_FALSE(backUpCommand({0, 0, 0}, just_out, burger, 0.05, 0.4, 0.1).has_value());
+  EXPECT_TRUE(backUpCommand({0, 0, 0}, just_out, burger, 0.05, 0.4, 0.1, 0.02).has_value());
+  EXPECT_FALSE(backUpCommand({0, 0, M_PI / 2}, ahead, burger, 0.05, 0.4, 0.1).has_value());
 }

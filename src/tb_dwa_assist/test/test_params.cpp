@@ -23,7 +23,9 @@ TEST(Params, DefaultsAreTheShippedBurgerSetUp) {
   EXPECT_DOUBLE_EQ(p.takeover_distance, 0.17);
   EXPECT_DOUBLE_EQ(p.dwa.footprint.radius, 0.105);
   EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_x, -0.032);
-  EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_radius, 0.135);
+  EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_radius, 0.14);
+  EXPECT_DOUBLE_EQ(p.hand_back.margin, 0.05);
+  EXPECT_EQ(p.hand_back.scans, 2);
   EXPECT_DOUBLE_EQ(p.dwa.robot.max_v, 0.22);
   EXPECT_DOUBLE_EQ(p.inflation, 0.14);
   EXPECT_NO_THROW(validate(p));
@@ -38,6 +40,9 @@ TEST(Params, SetsNestedLimitsScalarsStringsAndFlags) {
   setParam(p, "unknown_cells", std::string("occupied"));
   setParam(p, "sync_to_clock", false);
   setParam(p, "map_frame", std::string("world"));
+  setParam(p, "release_margin", 0.08);
+  setParam(p, "release_scans", 3);
+  setParam(p, "max_assist_steps", 0);
   EXPECT_DOUBLE_EQ(p.dwa.planner.max_v, 0.55);
   EXPECT_DOUBLE_EQ(p.dwa.robot.max_w, 2.0);
   EXPECT_DOUBLE_EQ(p.dwa.c3, 0.5);
@@ -45,6 +50,9 @@ TEST(Params, SetsNestedLimitsScalarsStringsAndFlags) {
   EXPECT_EQ(p.unknown_cells, UnknownPolicy::kOccupied);
   EXPECT_FALSE(p.sync_to_clock);
   EXPECT_EQ(p.map_frame, "world");
+  EXPECT_DOUBLE_EQ(p.hand_back.margin, 0.08);
+  EXPECT_EQ(p.hand_back.scans, 3);
+  EXPECT_EQ(p.hand_back.max_steps, 0);
 }
 
 TEST(Params, BadKeysTypesAndValuesNameTheKeyExpectedAndGot) {
@@ -60,6 +68,10 @@ TEST(Params, BadKeysTypesAndValuesNameTheKeyExpectedAndGot) {
   EXPECT_NE(errorOf("occupied_threshold", 101).find("[1, 100]"), std::string::npos);
   EXPECT_NE(errorOf("unknown_cells", std::string("maybe")).find("'free' or 'occupied'"), std::string::npos);
   EXPECT_NE(errorOf("sync_to_clock", 1).find("true or false"), std::string::npos);
+  EXPECT_NE(errorOf("release_scans", 0).find("parameter 'release_scans': expected an integer >= 1, got 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf("release_margin", -0.05).find("'release_margin': expected a number >= 0"), std::string::npos);
+  EXPECT_NE(errorOf("max_assist_steps", -1).find("an integer >= 0"), std::string::npos);
   EXPECT_NE(errorOf("horizon", std::numeric_limits<double>::quiet_NaN()).find("'horizon'"), std::string::npos);
   EXPECT_NE(errorOf("planner/max_v", 0.0).find("'planner/max_v'"), std::string::npos);
 }

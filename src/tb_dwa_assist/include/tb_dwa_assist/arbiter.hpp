@@ -12,6 +12,7 @@
 #include "tb_dwa_assist/dwa.hpp"
 #include "tb_dwa_assist/params.hpp"
 #include "tb_dwa_assist/stuck.hpp"
+#include "tb_dwa_assist/takeover.hpp"
 
 namespace tb_dwa_assist {
 
@@ -28,25 +29,6 @@ double closestReturn(const ScanView& scan);
 // The returns as world points, measured from the LiDAR sensor_x ahead of base_footprint at `pose`.
 std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double sensor_x);
 
-// Who drives: the DWA while the closest return is within the takeover distance, the DQN otherwise.
-class Takeover {
- public:
-  explicit Takeover(double distance) : distance_(distance) {}
-  struct Decision {
-    bool dwa = false;           // the DWA drives this step
-    bool new_takeover = false;  // the DQN drove the step before
-  };
-  Decision update(double closest);
-  void reset() { in_charge_ = false; }
-  bool dwaInCharge() const { return in_charge_; }
-  std::uint32_t takeovers() const { return takeovers_; }
-
- private:
-  double distance_;
-  bool in_charge_ = false;
-  std::uint32_t takeovers_ = 0;
-};
-
 // What the DWA side did: followed its plan, turned in place toward free space (stuck, or no admissible arc), or
 // turned toward the path before driving (drive home).
 enum class AssistMode : std::uint8_t { kPlan, kRecovery, kRotate };
@@ -58,7 +40,8 @@ struct AssistInput {
   ScanView scan;
   double now = 0.0;           // s (sim time)
   Point target;               // the goal, or a point ahead of the robot
-  bool has_goal = true;       // plan a path to the target and judge progress on it
+  bool has_goal = true;       // plan a path to the target and judge progress on it; false: steer away from the
+                              // closest obstacle (the target only where nothing is near)
   bool rotate_first = false;  // drive home: turn in place toward the path when facing away from it
 };
 
@@ -82,7 +65,8 @@ class AssistController {
 
   // A new goal or map: plan the path again.
   void resetPath() { path_.reset(); }
-  // Progress is judged from now on (a takeover starts): forget the stuck timer and a recovery turn in progress.
+  // Progress is judged from now on (a takeover starts): forget the stuck timer, a recovery turn and a back-up in
+  // progress.
   void restartProgress();
   // Everything: a drive home starts, or time went back.
   void reset();
@@ -104,6 +88,7 @@ class AssistController {
   StuckDetector stuck_;
   double recovery_until_ = 0.0, recovery_w_ = 0.0;
   double rotate_sign_ = 0.0;  // the direction of the turn in place in progress (0: none)
+  bool backing_up_ = false;   // reversing out of the clearance, until backup_margin beyond it
 };
 
 // How a drive home ends, checked once per step.

@@ -28,6 +28,10 @@ std::optional<std::vector<Point>> planPath(const Grid& inflated, Point start, Po
 Point lookaheadPoint(const std::vector<Point>& path, Point position, double lookahead, const Grid* inflated = nullptr,
                      double start_clearance = 0.15);
 
+// How far the robot still has to go along `path`: to the path point closest to `position`, then along the path to
+// its end. In a maze the right way often leads away from the goal first, which the straight line counts as loss.
+double remainingLength(const std::vector<Point>& path, Point position);
+
 // True when the segment a-b crosses no occupied cell of `grid` farther than `skip` from a.
 bool lineOfSight(const Grid& grid, Point a, Point b, double skip);
 

@@ -13,7 +13,11 @@ class ObstacleField {
   // A square window of half-size `radius` centred on `centre`, at `resolution`; built once per control cycle.
   ObstacleField(Point centre, double radius, double resolution);
 
-  void addMap(const Grid& map);  // occupied cells of the (uninflated) map falling in the window
+  // Occupied cells of the (uninflated) map falling in the window, except those with one of `seen` (the scan's
+  // returns) in them or in a neighbouring cell: a map cell marks a wall somewhere inside it (up to a cell closer
+  // than the wall), the scan marks where it is. The map still counts where the scan has no return (closer than
+  // range_min, or hidden).
+  void addMap(const Grid& map, const std::vector<Point>& seen = {});
   void addPoints(const std::vector<Point>& points);
   void build();  // compute the distance field; call after adding
 
@@ -22,6 +26,7 @@ class ObstacleField {
   // Unit vector pointing away from the closest obstacle at p (central differences); zero where the field is flat.
   Point awayFrom(Point p) const;
   double radius() const { return radius_; }
+  double resolution() const { return grid_.resolution(); }
 
  private:
   double raw(Cell c) const;

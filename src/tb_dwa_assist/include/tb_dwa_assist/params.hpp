@@ -9,12 +9,14 @@
 
 #include "tb_dwa_assist/dwa.hpp"
 #include "tb_dwa_assist/grid.hpp"
+#include "tb_dwa_assist/takeover.hpp"
 
 namespace tb_dwa_assist {
 
 struct ArbiterParams {
   DwaConfig dwa = defaultDwa();
   double takeover_distance = 0.17;  // m: the DWA drives when the closest scan return is this close (paper §3.4)
+  HandBack hand_back;               // when it gives control back (ours: release_margin, release_scans, ...)
   // Map and global path
   double inflation = 0.14;       // m: A* keeps the robot centre this far from occupied cells
   double lookahead = 0.4;        // m along the A* path
@@ -37,14 +39,20 @@ struct ArbiterParams {
   double recovery_time = 1.0;     // s of turning once stuck
   double backup_speed = 0.05;     // m/s reversing when already inside the clearance (0: never reverse)
   double backup_check = 0.4;      // s of reversing that must leave the obstacle behind
+  double backup_margin = 0.02;    // m beyond the clearance the back-up goes on to, once started
   double rotate_threshold = 1.0;  // rad: driving home, turn in place first when the path is this far off (0: never)
 
   // The Burger with its LiDAR disc kept clear: the DQN ends an episode when a scan range drops below its collision
-  // distance, measured from the LiDAR 3.2 cm behind the centre.
+  // distance, measured from the LiDAR 3.2 cm behind the centre; 0.14 m on the field, whose distances read 1.4 cells
+  // short, keeps a noisy minimum off 0.13 m (docs/method.md). Heading and clearance weigh the same at a wall (the
+  // clearance weight fades with the robot's gap): with Fox's 10:1 the arbiter drove back into the walls it was
+  // called to keep the robot off.
   static DwaConfig defaultDwa() {
     DwaConfig c;
     c.footprint.sensor_x = -0.032;
-    c.footprint.sensor_radius = 0.135;
+    c.footprint.sensor_radius = 0.14;
+    c.c2 = 1.0;
+    c.c3 = 1.0;
     return c;
   }
 };

@@ -23,12 +23,12 @@ class StuckDetector {
   double best_ = 0.0, since_ = 0.0;
 };
 
-// Inside the clearance already (the footprint or the LiDAR disc touches), every forward arc toward the obstacle
-// is inadmissible and turning in place may not free it: reverse straight at `speed` for `duration` if that sets
-// off away from the obstacle and ends farther out (clearanceAlong's rule for touching arcs). Nothing when the robot
-// is clear or reversing would not free it.
+// Inside the clearance already (the gap is at most `below`; 0: the footprint or the LiDAR disc touches), facing
+// the obstacle: reverse straight at `speed` when `duration` of that sets off away from the obstacle, never goes
+// deeper and ends farther out. Nothing when the robot is clear, or reversing would not free it (the obstacle
+// beside or behind: the planner's arcs along or away from it are the way out then).
 std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
-                                      double speed, double duration, double dt);
+                                      double speed, double duration, double dt, double below = 0.0);
 
 // Turn in place toward the freest direction (largest scan range), at `w` rad/s.
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w);

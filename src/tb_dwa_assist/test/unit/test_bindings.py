@@ -42,13 +42,29 @@ def test_bad_params_are_value_errors_naming_the_key(data, words):
         dwa.ArbiterParams.from_dict(data)
 
 
-def test_takeover_counts_runs():
+def test_takeover_counts_runs_and_hands_back_with_hysteresis():
     t = dwa.Takeover(0.17)
+    assert t.release_distance == pytest.approx(0.17 + dwa.ArbiterParams().release_margin)
     assert t.update(0.3) == (False, False)
     assert t.update(0.16) == (True, True)
     assert t.update(0.15) == (True, False)
-    assert t.update(0.2) == (False, False)
+    assert t.update(0.2) == (True, False)  # above 0.17, within the release distance
+    for _ in range(dwa.ArbiterParams().release_scans - 1):
+        assert t.update(0.25) == (True, False)
+    assert t.update(0.25) == (False, False)
     assert t.takeovers == 1
+
+
+def test_takeover_from_params():
+    p = dwa.ArbiterParams.from_dict({"takeover_distance": 0.2, "release_margin": 0.1, "release_scans": 1})
+    t = dwa.Takeover.from_params(p)
+    assert (t.distance, t.release_distance) == pytest.approx((0.2, 0.3))
+    assert t.update(0.2) == (True, True)
+    assert t.update(0.31) == (False, False)
+    with pytest.raises(ValueError, match="parameter 'release_scans': expected an integer >= 1, got 0"):
+        dwa.ArbiterParams.from_dict({"release_scans": 0})
+    with pytest.raises(ValueError, match="distance: expected a number >= 0"):
+        dwa.Takeover(-1.0)
 
 
 def test_the_controller_in_process_matches_its_gtest_cases():
