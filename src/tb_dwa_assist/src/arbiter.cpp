@@ -62,6 +62,7 @@ void AssistController::restartProgress() {
 void AssistController::reset() {
   restartProgress();
   rotate_sign_ = 0.0;
+  rotate_blocked_ = false;
   path_.reset();
 }
 
@@ -108,17 +109,22 @@ AssistCommand AssistController::command(const AssistInput& in) {
   out.steered = target;
   if (in.rotate_first && params_.rotate_threshold > 0.0) {
     const double error = wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
-    if (std::abs(error) > params_.rotate_threshold) {
+    if (std::abs(error) <= params_.rotate_threshold) rotate_blocked_ = false;
+    if (std::abs(error) > params_.rotate_threshold && !rotate_blocked_) {
       // Keep the direction once turning: near a wall the short way can be blocked (the off-centre LiDAR swings
       // toward it), and re-choosing the short way every period would swing back and forth forever.
       const double sign = rotate_sign_ != 0.0 ? rotate_sign_ : (error > 0.0 ? 1.0 : -1.0);
       const Velocity turn = safeTurn(pose, field, sign * params_.recovery_turn);
-      if (turn.w != 0.0) {
+      const bool reversed = rotate_sign_ != 0.0 && turn.w * rotate_sign_ < 0.0;
+      if (turn.w != 0.0 && !reversed) {
         rotate_sign_ = turn.w > 0.0 ? 1.0 : -1.0;
         out.mode = AssistMode::kRotate;
         out.cmd = turn;
         return out;
       }
+      // Blocked both ways (in a corner the LiDAR swings into one wall or the other): turning in place cannot face
+      // the path from here, so the planner's arcs, which also move the robot, drive until it faces the path.
+      rotate_blocked_ = true;
     }
   }
   rotate_sign_ = 0.0;

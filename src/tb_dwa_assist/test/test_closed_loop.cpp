@@ -157,9 +157,10 @@ TEST(ClosedLoop, BesideAWallTheAssistKeepsTheLidarClearAndMovesAway) {
 }
 
 TEST(ClosedLoop, DrivesHomeFromTheFarCorridorWithinTheTimeout) {
-  // The right corridor's top end (the drive_home rostest's first pose), and pressed against the router enclosure
-  // after a collision (the LiDAR 0.125 m from it: the DQN's test fired).
-  const Pose2D starts[] = {{2.6, 1.9, 0.0}, {2.85 - 0.125, 0.9, M_PI / 2}};
+  // The right corridor's top end (the drive_home rostest's first pose); pressed against the router enclosure after
+  // a collision (the LiDAR 0.125 m from it: the DQN's test fired); in the bottom-right corner with the path behind,
+  // where turning in place swings the LiDAR into one wall or the other.
+  const Pose2D starts[] = {{2.6, 1.9, 0.0}, {2.85 - 0.125, 0.9, M_PI / 2}, {3.08, -0.22, 1.83}};
   for (unsigned seed = 0; seed < 2; ++seed) {
     for (const Pose2D& start : starts) {
       Point end;
