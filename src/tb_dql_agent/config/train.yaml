@@ -7,6 +7,7 @@ task:
   reward_collision: -200.0
   goal_min_separation: 1.0   # m from the previous goal
   goal_min_robot_distance: 0.5
+  goal_sampling: ours        # ours (the world's goal region) | robotis (turtlebot3_dqn's stage-1 grid)
 learner:
   replay_capacity: 1000000   # Table 1
   replay_dtype: float32
@@ -23,6 +24,8 @@ learner:
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd
+  robotis: false             # true: turtlebot3_dqn's learner (raw inputs, terminal timeouts, per-episode target
+                             # sync, lecun_uniform, loss on all outputs); docs/method.md
 exploration:
   method: dynamic            # static | scenario | dynamic
   epsilon_start: 1.0
@@ -34,6 +37,10 @@ exploration:
   dynamic_goal_rate: 0.5
   dynamic_max_violations: 10
   dynamic_rate: 0.01
+  goal_rate: cumulative      # what the dynamic rule reads: cumulative | episode | window (last goal_rate_window)
+  goal_rate_window: 50
+  epsilon_step: multiplicative  # the dynamic rule's 1 % steps: multiplicative (x0.99, x1.01) | subtractive (-/+0.01)
+  violation_count: step      # step (every step of a streak from the 7th) | streak (once per streak)
 run:
   episodes: 818
   seed: 0
@@ -42,3 +49,5 @@ run:
   save_replay: false
   torch_threads: 1
   max_interruptions: 20   # episodes in a row a restarting node (ROS graph) may interrupt before training stops
+  greedy_every: 0         # episodes between greedy evaluation rounds (greedy.csv); 0: none
+  greedy_episodes: 20     # episodes per round, epsilon 0, no learning

@@ -1,29 +1,54 @@
-"""Fig. 4 reproduced: static, scenario and dynamic ε × seeds in arena_4x4, in parallel local processes."""
+"""Fig. 4 as an experiment: static, scenario and dynamic ε × seeds in arena_4x4 under one protocol variant
+(config/fig4_variants.yaml), in parallel local processes, summarised in fig4_summary.json.
+
+    python -m tb_bringup.fig4 --variant list
+    python -m tb_bringup.fig4 --variant paper --seeds 5 --episodes 818 --out runs/fig4_paper --jobs 2
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from tb_bringup.results import markdown_table, plot_fig4, read_metrics, summary_table
-from tb_dql_agent.config import METHODS, default_config_path, load_config
-from tb_stage_sim.config import default_sim_config_path
+import numpy as np
+
+from tb_bringup.fig4_variants import Variant, load_variants
+from tb_bringup.results import (
+    convergence_episode,
+    goal_rate_auc,
+    greedy_rounds,
+    interval,
+    markdown_table,
+    plot_fig4,
+    read_metrics,
+    summary_table,
+)
+from tb_common.config import ConfigError
+from tb_dql_agent.config import METHODS, default_config_path
+from tb_stage_sim.config import noise_profiles
+
+CONVERGENCE_WINDOW = 50  # episodes of the windowed goal rate whose 90 % of final value marks convergence
+CONVERGENCE_FRACTION = 0.9
 
 
-def run_one(config_path: str, sim_config_path: str, method: str, seed: int, episodes: int, out: str) -> str:
-    from tb_bringup.train import build
+def run_overrides(method: str, seed: int, episodes: int) -> dict:
+    return {"run": {"seed": seed, "episodes": episodes}, "exploration": {"method": method}}
+
+
+def run_one(config_path: str, variant: Variant, method: str, seed: int, episodes: int, out: str) -> str:
+    from tb_bringup.train import build, greedy_evaluation
     from tb_dql_agent.trainer import train
-    from tb_stage_sim.config import load_sim_config
 
-    config = load_config(config_path, {"run": {"seed": seed, "episodes": episodes}, "exploration": {"method": method}})
-    sim_config = load_sim_config(sim_config_path)
+    config = variant.config(config_path, run_overrides(method, seed, episodes))
+    sim_config = variant.sim_config()
     trainer = build(config, sim_config)
     started = time.monotonic()
-    train(trainer, Path(out), resume=True)
+    train(trainer, Path(out), resume=True, greedy=greedy_evaluation(config, sim_config))
     steps = trainer.metrics[-1].env_steps if trainer.metrics else 0
     return f"{method} seed {seed}: {steps} steps in {time.monotonic() - started:.0f} s"
 
@@ -36,29 +61,109 @@ def _complete(path: Path, episodes: int) -> bool:
         return False
 
 
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__)
+def method_summary(runs: list[dict[str, np.ndarray]], greedy: list[dict[str, np.ndarray]]) -> dict:
+    """One method's runs: each figure a mean with its 95 % t-interval across seeds."""
+    rounds = greedy_rounds(greedy) if greedy else []
+    return {
+        "runs": len(runs),
+        "seeds": [int(r["seed"][0]) for r in runs],
+        "total_goals": interval(r["total_goals"][-1] for r in runs),
+        "violations_per_episode": interval(r["violations"].mean() for r in runs),
+        "convergence_episode": interval(
+            convergence_episode(r["goals"], CONVERGENCE_WINDOW, CONVERGENCE_FRACTION) for r in runs
+        ),
+        "goal_rate_auc": interval(goal_rate_auc(r["goals"]) for r in runs),
+        "final_epsilon": interval(r["epsilon"][-1] for r in runs),
+        "greedy": {"rounds": rounds, "final": rounds[-1] if rounds else None},
+    }
+
+
+def summary(variant: Variant, episodes: int, by_method: dict, greedy: dict) -> dict:
+    return {
+        "variant": variant.name,
+        "description": variant.description,
+        "noise": variant.noise,
+        "train": variant.train,
+        "episodes": episodes,
+        "intervals": "mean and 95 % t-interval across seeds (a run whose value is undefined is left out: n of 'of')",
+        "convergence": (
+            f"first episode at which the {CONVERGENCE_WINDOW}-episode goal rate reaches "
+            f"{CONVERGENCE_FRACTION:.0%} of its final value"
+        ),
+        "goal_rate_auc": "mean over episodes of the cumulative goal rate (goals reached / goals assigned)",
+        "methods": {m: method_summary(runs, greedy.get(m, [])) for m, runs in by_method.items()},
+    }
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--variant", help="a protocol of config/fig4_variants.yaml, or 'list' (default: the file's default)")
+    p.add_argument("--variants", help="the variants file (default: tb_bringup's config/fig4_variants.yaml)")
+    p.add_argument("--noise", help="a tb_stage_sim noise profile, over the variant's")
     p.add_argument("--out", default="runs/fig4", help="one sub-directory per method and seed")
     p.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=818)
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     p.add_argument("--config", default=str(default_config_path()))
-    p.add_argument("--sim-config", default=str(default_sim_config_path()))
-    p.add_argument("--plot-only", action="store_true", help="only plot the runs already in --out")
-    args = p.parse_args(argv)
-    out = Path(args.out)
+    p.add_argument("--plot-only", action="store_true", help="only plot and summarise the runs already in --out")
+    return p.parse_args(argv)
+
+
+def resolve(args: argparse.Namespace) -> Variant:
+    """The variant the arguments name, checked (with --noise) before any run starts."""
+    variants = load_variants(args.variants, args.config)
+    variant = variants.get(args.variant or variants.default)
+    if args.noise is not None:
+        if args.noise not in noise_profiles():
+            raise ConfigError(f"--noise {args.noise!r}: expected one of {noise_profiles()}")
+        variant = Variant(variant.name, variant.description, args.noise, variant.train)
+    for name, value in (("--seeds", args.seeds), ("--episodes", args.episodes), ("--jobs", args.jobs)):
+        if value < 1:
+            raise ConfigError(f"{name}: expected a positive integer, got {value}")
+    for method in args.methods:  # the config each run will build
+        variant.config(args.config, run_overrides(method, 0, args.episodes))
+    return variant
+
+
+def check_protocol(out: Path, protocol: dict) -> None:
+    """An output directory holds one protocol: runs of another are not mixed into its figure."""
+    path = out / "protocol.json"
+    if path.exists():
+        saved = json.loads(path.read_text())
+        if saved != protocol:
+            raise ConfigError(
+                f"{path}: {out} holds runs of variant {saved.get('variant')!r} (noise {saved.get('noise')!r}), "
+                f"not {protocol['variant']!r} (noise {protocol['noise']!r}); choose another --out"
+            )
+        return
+    out.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(protocol, indent=2, sort_keys=True) + "\n")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    try:
+        if args.variant == "list":
+            print(load_variants(args.variants, args.config).listing())
+            return 0
+        variant = resolve(args)
+        out = Path(args.out)
+        check_protocol(out, {"variant": variant.name, "noise": variant.noise, "train": variant.train})
+    except ConfigError as exc:
+        print(f"fig4: {exc}", file=sys.stderr)
+        return 2
     runs = [(m, s) for s in range(args.seeds) for m in args.methods]
     if not args.plot_only:
         todo = [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
             futures = [
-                pool.submit(run_one, args.config, args.sim_config, m, s, args.episodes, str(out / f"{m}_s{s}"))
-                for m, s in todo
+                pool.submit(run_one, args.config, variant, m, s, args.episodes, str(out / f"{m}_s{s}")) for m, s in todo
             ]
             for f in as_completed(futures):
                 print(f.result(), flush=True)
     by_method: dict = {}
+    greedy: dict = {}
     for m, s in runs:
         path = out / f"{m}_s{s}" / "metrics.csv"
         if not path.exists():
@@ -70,14 +175,23 @@ def main(argv: list[str] | None = None) -> int:
         if len(metrics["episode"]) < args.episodes:  # still running or stopped: left out of the figure
             print(f"fig4: {path} has {len(metrics['episode'])} of {args.episodes} episodes; left out", file=sys.stderr)
             continue
-        by_method.setdefault(m, []).append(metrics)
+        by_method.setdefault(m, []).append({k: v[: args.episodes] for k, v in metrics.items()})
+        try:
+            rounds = read_metrics(path.with_name("greedy.csv"))
+        except (OSError, ValueError):
+            continue  # no round yet (fewer episodes than run.greedy_every)
+        kept = rounds["after_episode"] <= args.episodes
+        greedy.setdefault(m, []).append({k: v[kept] for k, v in rounds.items()})
     if not by_method:
         print(f"fig4: no metrics under {out}", file=sys.stderr)
         return 2
-    png = plot_fig4(by_method, out / "fig4.png")
+    png = plot_fig4(by_method, out / "fig4.png", greedy={m: g for m, g in greedy.items() if g})
     table = markdown_table(summary_table(by_method))
     (out / "fig4_table.md").write_text(table + "\n")
+    result = summary(variant, args.episodes, by_method, greedy)
+    (out / "fig4_summary.json").write_text(json.dumps(result, indent=2) + "\n")
     print(png)
+    print(out / "fig4_summary.json")
     print(table)
     return 0
 

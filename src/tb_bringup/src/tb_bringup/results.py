@@ -59,18 +59,93 @@ def smooth(x: np.ndarray, window: int) -> np.ndarray:
     return np.convolve(np.pad(x, (window - 1, 0), mode="edge"), kernel, mode="valid")
 
 
-def plot_fig4(runs: dict[str, list[dict[str, np.ndarray]]], out: Path, smooth_window: int = 20) -> Path:
-    """Fig. 4: (a) violations per episode, (b) cumulative goals, (c) goal rate, (d) ε."""
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8))
+def cumulative_goal_rate(goals: np.ndarray) -> np.ndarray:
+    """Goals reached ÷ goals assigned since the first episode, after each episode (an episode assigns one goal at
+    its start and one more per goal reached): the default reading, whatever reading a run's rule used."""
+    g = np.cumsum(np.asarray(goals, dtype=float))
+    return g / (g + np.arange(1, len(g) + 1))
+
+
+def windowed_goal_rate(goals: np.ndarray, window: int) -> np.ndarray:
+    """Goals reached ÷ goals assigned over the last `window` episodes, for each episode from the `window`-th on."""
+    if window < 1:
+        raise ValueError(f"windowed goal rate: window must be >= 1, got {window}")
+    g = np.asarray(goals, dtype=float)
+    if len(g) < window:
+        return np.empty(0)
+    reached = np.convolve(g, np.ones(window), mode="valid")
+    return reached / (reached + window)
+
+
+def convergence_episode(goals: np.ndarray, window: int = 50, fraction: float = 0.9) -> float:
+    """The first episode at which the `window`-episode goal rate reaches `fraction` of its final value (NaN when
+    that value is 0: nothing was learned); a run shorter than `window` uses all its episodes as the window."""
+    window = min(window, len(goals))
+    rate = windowed_goal_rate(goals, window)
+    if not len(rate) or rate[-1] <= 0:
+        return math.nan
+    return float(np.nonzero(rate >= fraction * rate[-1])[0][0] + window)
+
+
+def goal_rate_auc(goals: np.ndarray) -> float:
+    """Area under the cumulative goal-rate curve per episode (in [0, 1]): high for a run that is good early."""
+    return float(cumulative_goal_rate(goals).mean())
+
+
+def interval(values: Iterable[float]) -> dict:
+    """Mean and 95 % t-interval across runs (NaN runs left out and counted)."""
+    v = np.array(list(values), dtype=float)
+    ok = v[~np.isnan(v)]
+    out: dict = {"n": int(len(ok)), "of": int(len(v)), "values": [None if math.isnan(x) else float(x) for x in v]}
+    if not len(ok):
+        return out | {"mean": None, "ci95": None}
+    mean, lo, hi = mean_ci([np.array([x]) for x in ok])
+    ci = [float(lo[0]), float(hi[0])] if len(ok) > 1 else None  # one run has no interval
+    return out | {"mean": float(mean[0]), "ci95": ci}
+
+
+def greedy_rounds(runs: list[dict[str, np.ndarray]]) -> list[dict]:
+    """Per greedy evaluation round (after_episode), the goals and collisions per episode across runs."""
+    rounds = sorted({float(a) for r in runs for a in r["after_episode"]})
+    out = []
+    for after in rounds:
+        picked = [{k: r[k][r["after_episode"] == after] for k in ("goals", "collision")} for r in runs]
+        picked = [p for p in picked if len(p["goals"])]
+        out.append(
+            {
+                "after_episode": int(after),
+                "goals_per_episode": interval(p["goals"].mean() for p in picked),
+                "collisions_per_episode": interval(p["collision"].mean() for p in picked),
+            }
+        )
+    return out
+
+
+def plot_fig4(
+    runs: dict[str, list[dict[str, np.ndarray]]],
+    out: Path,
+    smooth_window: int = 20,
+    greedy: dict[str, list[dict[str, np.ndarray]]] | None = None,
+) -> Path:
+    """Fig. 4: (a) violations per episode, moving average and cumulative average (the paper's "average violations
+    count per episode"), (b) cumulative goals, (c) goal rate, (d) ε, (e) greedy evaluation's goals per episode."""
+    fig, axes = plt.subplots(2, 3, figsize=(17, 8))
     panels = [
         ("violations", "(a) violations per episode", smooth_window),
+        ("violations", "(a) violations per episode, cumulative average", 0),
         ("total_goals", "(b) total goals reached", 1),
-        ("goal_rate", "(c) goal rate", 1),
+        ("goal_rate", "(c) goal rate (cumulative)", 1),
         ("epsilon", "(d) ε", 1),
     ]
-    for ax, (key, title, window) in zip(axes.flat, panels, strict=True):
+    for ax, (key, title, window) in zip(axes.flat, panels, strict=False):
         for method, method_runs in runs.items():
-            mean, lo, hi = mean_ci([smooth(r[key], window) for r in method_runs])
+            if window == 0:
+                series = [np.cumsum(r[key]) / np.arange(1, len(r[key]) + 1) for r in method_runs]
+            elif key == "goal_rate":  # recomputed: a variant's rule may have read another goal rate
+                series = [cumulative_goal_rate(r["goals"]) for r in method_runs]
+            else:
+                series = [smooth(r[key], window) for r in method_runs]
+            mean, lo, hi = mean_ci(series)
             # Every panel's quantity is non-negative, and goal rate and ε are at most 1: clip the interval there.
             lo = np.maximum(lo, 0.0)
             if key in ("goal_rate", "epsilon"):
@@ -82,6 +157,22 @@ def plot_fig4(runs: dict[str, list[dict[str, np.ndarray]]], out: Path, smooth_wi
         ax.set_title(title + (f", {window}-episode moving average" if window > 1 else ""))
         ax.set_xlabel("episode")
         ax.grid(alpha=0.3)
+    ax = axes.flat[5]
+    ax.set_title("(e) greedy evaluation (ε = 0): goals per episode")
+    ax.set_xlabel("training episodes played")
+    ax.grid(alpha=0.3)
+    for method, method_runs in (greedy or {}).items():
+        rounds = greedy_rounds(method_runs)
+        after = [r["after_episode"] for r in rounds]
+        stats = [r["goals_per_episode"] for r in rounds]
+        means = [s["mean"] for s in stats]
+        color = COLORS.get(method)
+        ax.plot(after, means, "o-", color=color, label=LABELS.get(method, method))
+        if all(s["ci95"] for s in stats):
+            lows, highs = [max(s["ci95"][0], 0.0) for s in stats], [s["ci95"][1] for s in stats]
+            ax.fill_between(after, lows, highs, color=color, alpha=0.2, lw=0)
+    if not greedy:
+        ax.text(0.5, 0.5, "no greedy evaluation", ha="center", va="center", transform=ax.transAxes, color="grey")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)

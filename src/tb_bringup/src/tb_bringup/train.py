@@ -13,19 +13,36 @@ from tb_bringup.sim_env import SimEnv
 from tb_common.config import ConfigError
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import METHODS, TrainConfig, default_config_path, load_config
-from tb_dql_agent.goals import WorldGoalSampler
+from tb_dql_agent.evaluation import GreedyEvaluation
+from tb_dql_agent.goals import world_goal_sampler
 from tb_dql_agent.metrics import write_metrics_csv
+from tb_dql_agent.task import GoalSampler
 from tb_dql_agent.trainer import Trainer, train
 from tb_stage_sim.config import SimConfig, default_sim_config_path, load_sim_config
 from tb_stage_sim.errors import WorldError
-from tb_stage_sim.world import load_world
+from tb_stage_sim.world import World, load_world
+
+
+def goal_sampler(config: TrainConfig, world: World) -> GoalSampler:
+    return world_goal_sampler(world, config.task)
 
 
 def build(config: TrainConfig, sim_config: SimConfig, learn: bool = True) -> Trainer:
     world = load_world(config.run.world, sim_config.robot_radius)
     env = SimEnv(world, sim_config, seed=config.run.seed)
-    sampler = WorldGoalSampler(world, config.task.goal_min_separation, config.task.goal_min_robot_distance)
-    return Trainer(config, env, sampler, learn=learn)
+    return Trainer(config, env, goal_sampler(config, world), learn=learn)
+
+
+def greedy_evaluation(config: TrainConfig, sim_config: SimConfig) -> GreedyEvaluation | None:
+    """run.greedy_every's rounds on a simulator of their own (None when it is 0)."""
+    if not config.run.greedy_every:
+        return None
+    world = load_world(config.run.world, sim_config.robot_radius)
+
+    def make_env(seed: int) -> tuple[SimEnv, GoalSampler]:
+        return SimEnv(world, sim_config, seed=seed), goal_sampler(config, world)
+
+    return GreedyEvaluation(config, make_env)
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -76,7 +93,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.resume and (out / "checkpoint.pt").exists():
                 bar.update(len(load_checkpoint(out / "checkpoint.pt")["metrics"]))
             init = Path(args.init_from) if args.init_from else None
-            train(trainer, out, resume=args.resume, on_episode=progress, init_from=init)
+            greedy = greedy_evaluation(config, sim_config)
+            train(trainer, out, resume=args.resume, on_episode=progress, init_from=init, greedy=greedy)
         bar.close()
         if args.bag:
             from dataclasses import asdict

@@ -8,7 +8,7 @@ from torch import nn
 
 from tb_dql_agent import fused
 from tb_dql_agent.config import LearnerConfig
-from tb_dql_agent.network import QNetwork
+from tb_dql_agent.network import QNetwork, lecun_uniform_
 
 
 class DQNAgent:
@@ -16,6 +16,8 @@ class DQNAgent:
         self.config, self.n_actions = config, n_actions
         torch.manual_seed(seed)
         self.q = QNetwork(obs_dim, n_actions, config.hidden, config.dropout, config.dueling)
+        if config.robotis:
+            lecun_uniform_(self.q)
         self.target = QNetwork(obs_dim, n_actions, config.hidden, config.dropout, config.dueling)
         self.target.load_state_dict(self.q.state_dict())
         self.target.eval()
@@ -28,7 +30,9 @@ class DQNAgent:
         self._obs = torch.zeros(1, obs_dim)
         # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
         self.fused = (
-            fused.FusedUpdate(self.q, self.target, self.optimizer, config.gamma, config.loss, config.double_dqn)
+            fused.FusedUpdate(
+                self.q, self.target, self.optimizer, config.gamma, config.loss, config.double_dqn, config.robotis
+            )
             if config.fused and fused.supports(self.q, self.optimizer)
             else None
         )
@@ -49,24 +53,36 @@ class DQNAgent:
     def update(
         self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
     ) -> float:
+        # ROBOTIS bootstraps from the online network until target_update steps have run
+        online = self.config.robotis and self.updates < self.config.target_update
         if self.fused is not None:
-            loss = self.fused(obs, action, reward, next_obs, done)
+            loss = self.fused(obs, action, reward, next_obs, done, online)
             self._count_update()
             return loss
         obs_t, next_t = torch.from_numpy(obs), torch.from_numpy(next_obs)
         act_t = torch.from_numpy(action)
         rew_t, done_t = torch.from_numpy(reward), torch.from_numpy(done)
         with torch.no_grad():  # targets in eval mode, as the actions were chosen
+            bootstrap = self.q if online else self.target
+            if online:
+                self.q.eval()
             if self.config.double_dqn:
                 self.q.eval()
                 best = self.q(next_t).argmax(dim=1, keepdim=True)
-                next_q = self.target(next_t).gather(1, best).squeeze(1)
+                next_q = bootstrap(next_t).gather(1, best).squeeze(1)
             else:
-                next_q = self.target(next_t).max(dim=1).values
+                next_q = bootstrap(next_t).max(dim=1).values
             target = rew_t + self.config.gamma * (1.0 - done_t) * next_q
+            if self.config.robotis:  # Keras fits predict(s) with the action's column replaced: all outputs count
+                self.q.eval()
+                wanted = self.q(obs_t).clone()
+                wanted[torch.arange(len(act_t)), act_t] = target
         self.q.train()
-        q = self.q(obs_t).gather(1, act_t.unsqueeze(1)).squeeze(1)
-        loss_t = self.loss_fn(q, target)
+        if self.config.robotis:
+            loss_t = self.loss_fn(self.q(obs_t), wanted)
+        else:
+            q = self.q(obs_t).gather(1, act_t.unsqueeze(1)).squeeze(1)
+            loss_t = self.loss_fn(q, target)
         self.optimizer.zero_grad(set_to_none=True)
         loss_t.backward()
         self.optimizer.step()
@@ -75,7 +91,12 @@ class DQNAgent:
 
     def _count_update(self) -> None:
         self.updates += 1
-        if self.updates % self.config.target_update == 0:
+        if not self.config.robotis and self.updates % self.config.target_update == 0:
+            self.target.load_state_dict(self.q.state_dict())
+
+    def end_episode(self) -> None:
+        """ROBOTIS syncs the target network at every episode end (Table 1's 2000 steps is only a log line there)."""
+        if self.config.robotis:
             self.target.load_state_dict(self.q.state_dict())
 
     def state_dict(self) -> dict:

@@ -10,6 +10,10 @@ from tb_common.paths import share
 
 METHODS = ("static", "scenario", "dynamic")
 ASSISTED_REPLAY = ("executed", "skip", "dqn")
+GOAL_RATES = ("cumulative", "episode", "window")
+EPSILON_STEPS = ("multiplicative", "subtractive")
+VIOLATION_COUNTS = ("step", "streak")
+GOAL_SAMPLING = ("ours", "robotis")
 
 
 @dataclass(frozen=True)
@@ -23,6 +27,10 @@ class TaskConfig:
     goal_min_robot_distance: float = field(default=0.5, metadata=constraint(lambda x: x >= 0, ">= 0 (m)"))
     beams: int = field(default=360, metadata=constraint(positive, "a positive integer"))
     range_max: float = field(default=3.5, metadata=constraint(positive, "> 0 (m)"))
+    # ours: uniform in the world's goal region; robotis: turtlebot3_dqn's stage-1 grid (goals.RobotisGoalGrid)
+    goal_sampling: str = field(
+        default="ours", metadata=constraint(lambda s: s in GOAL_SAMPLING, f"one of {GOAL_SAMPLING}")
+    )
 
 
 @dataclass(frozen=True)
@@ -52,6 +60,10 @@ class LearnerConfig:
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd
     hidden: int = field(default=64, metadata=constraint(positive, "a positive integer"))
     dropout: float = field(default=0.2, metadata=constraint(lambda x: 0 <= x < 1, "in [0, 1)"))
+    # Every departure from turtlebot3_dqn's learner at once (docs/method.md): raw inputs, timeouts terminal, target
+    # synced at each episode end (online-net bootstrap for the first target_update steps), lecun_uniform
+    # initialisation, the loss on all five outputs.
+    robotis: bool = False
 
 
 @dataclass(frozen=True)
@@ -66,6 +78,15 @@ class ExplorationConfig:
     dynamic_goal_rate: float = field(default=0.5, metadata=constraint(unit_interval, "in [0, 1]"))
     dynamic_max_violations: int = field(default=10, metadata=constraint(lambda x: x >= 0, ">= 0"))
     dynamic_rate: float = field(default=0.01, metadata=constraint(lambda x: 0 < x < 1, "in (0, 1)"))
+    # The readings of §3.3 the paper leaves open (docs/method.md)
+    goal_rate: str = field(default="cumulative", metadata=constraint(lambda s: s in GOAL_RATES, f"one of {GOAL_RATES}"))
+    goal_rate_window: int = field(default=50, metadata=constraint(positive, "a positive integer (episodes)"))
+    epsilon_step: str = field(
+        default="multiplicative", metadata=constraint(lambda s: s in EPSILON_STEPS, f"one of {EPSILON_STEPS}")
+    )
+    violation_count: str = field(
+        default="step", metadata=constraint(lambda s: s in VIOLATION_COUNTS, f"one of {VIOLATION_COUNTS}")
+    )
 
 
 @dataclass(frozen=True)
@@ -78,6 +99,10 @@ class RunConfig:
     torch_threads: int = field(default=1, metadata=constraint(positive, "a positive integer"))
     # episodes in a row the ROS graph may interrupt (a node restarting) before training gives up
     max_interruptions: int = field(default=20, metadata=constraint(lambda x: x >= 0, ">= 0"))
+    # Greedy evaluation: every greedy_every training episodes (0: never) the current network plays greedy_episodes
+    # episodes with ε = 0 in an environment of its own, without learning (greedy.csv; not in the training metrics)
+    greedy_every: int = field(default=0, metadata=constraint(lambda x: x >= 0, ">= 0 (episodes; 0: never)"))
+    greedy_episodes: int = field(default=20, metadata=constraint(positive, "a positive integer"))
 
 
 @dataclass(frozen=True)

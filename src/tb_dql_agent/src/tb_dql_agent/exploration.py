@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -9,10 +10,11 @@ from tb_dql_agent.actions import LEFT, RIGHT
 
 
 class ViolationCounter:
-    """Counts a violation at each step at which the last `window` actions were all left or all right turns."""
+    """Counts a violation at each step at which the last `window` actions were all left or all right turns, or
+    (`per_streak`) once per streak, at the step it reaches `window`."""
 
-    def __init__(self, window: int = 7):
-        self.window = window
+    def __init__(self, window: int = 7, per_streak: bool = False):
+        self.window, self.per_streak = window, per_streak
         self.streak = 0
         self.side = 0  # +1 left, -1 right, 0 neither
 
@@ -24,7 +26,30 @@ class ViolationCounter:
         side = 0 if action is None else 1 if action in LEFT else -1 if action in RIGHT else 0
         self.streak = self.streak + 1 if side != 0 and side == self.side else (1 if side != 0 else 0)
         self.side = side
-        return self.streak >= self.window
+        return self.streak == self.window if self.per_streak else self.streak >= self.window
+
+
+class GoalRate:
+    """The goal rate the dynamic rule reads after each episode: goals reached ÷ goals assigned, over the whole run
+    (`cumulative`), this episode alone (`episode`) or the last `window` episodes (`window`)."""
+
+    def __init__(self, reading: str = "cumulative", window: int = 50):
+        if reading not in ("cumulative", "episode", "window") or window < 1:
+            raise ValueError(f"goal rate: reading {reading!r} with window {window}")
+        self.reading = reading
+        self.recent: deque[tuple[int, int]] = deque(maxlen=window if reading == "window" else 1)
+
+    def update(self, goals: int, assigned: int, total_goals: int, total_assigned: int) -> float:
+        """The reading after an episode with `goals` of `assigned`; totals include it."""
+        if self.reading == "cumulative":
+            return total_goals / total_assigned
+        self.recent.append((goals, assigned))
+        return sum(g for g, _ in self.recent) / sum(a for _, a in self.recent)
+
+    def restore(self, episodes: list[tuple[int, int]]) -> None:
+        """Continue after these episodes' (goals, assigned), oldest first (a resumed run's metrics)."""
+        self.recent.clear()
+        self.recent.extend(episodes[len(episodes) - (self.recent.maxlen or 0) :])
 
 
 @dataclass(frozen=True)
@@ -88,9 +113,17 @@ class DynamicEpsilon(StaticDecay):
 
     name = "dynamic"
 
-    def __init__(self, goal_rate_threshold: float = 0.5, max_violations: int = 10, rate: float = 0.01, **kwargs: float):
+    def __init__(
+        self,
+        goal_rate_threshold: float = 0.5,
+        max_violations: int = 10,
+        rate: float = 0.01,
+        subtractive: bool = False,
+        **kwargs: float,
+    ):
         super().__init__(**kwargs)
         self.goal_rate_threshold, self.max_violations, self.rate = goal_rate_threshold, max_violations, rate
+        self.subtractive = subtractive  # ε ∓ rate instead of ε × (1 ∓ rate)
 
     def end_episode(self, summary: EpisodeSummary) -> str:
         if summary.goal_rate <= self.goal_rate_threshold:
@@ -102,8 +135,11 @@ class DynamicEpsilon(StaticDecay):
         else:
             decision = "keep"
         if decision == "decay":
-            self.epsilon *= 1.0 - self.rate
+            self.epsilon = self.epsilon - self.rate if self.subtractive else self.epsilon * (1.0 - self.rate)
         elif decision == "raise":
-            self.epsilon = 1.0 if self.epsilon >= 1.0 else self.epsilon * (1.0 + self.rate)
+            if self.epsilon >= 1.0:
+                self.epsilon = 1.0
+            else:
+                self.epsilon = self.epsilon + self.rate if self.subtractive else self.epsilon * (1.0 + self.rate)
         self.epsilon = max(self.epsilon_min, self.epsilon)
         return decision

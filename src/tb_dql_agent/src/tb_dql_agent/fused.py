@@ -57,8 +57,10 @@ class FusedUpdate:
         gamma: float,
         loss: str,
         double_dqn: bool = False,
+        all_outputs: bool = False,
     ):
         self.q, self.target = q, target
+        self.all_outputs = all_outputs  # Keras's fit on predict(s) with the action's column replaced
         self.params = [t for layer in _layers(q) for t in (layer.weight, layer.bias)]
         self.optimizer = optimizer
         self.gamma, self.huber, self.double_dqn = gamma, loss == "huber", double_dqn
@@ -86,13 +88,20 @@ class FusedUpdate:
         return self._mask.bernoulli_(self.keep).numpy() / np.float32(self.keep)
 
     def __call__(
-        self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
+        self,
+        obs: np.ndarray,
+        action: np.ndarray,
+        reward: np.ndarray,
+        next_obs: np.ndarray,
+        done: np.ndarray,
+        bootstrap_online: bool = False,
     ) -> float:
+        bootstrap = self.q_layers if bootstrap_online else self.target_layers
         if self.double_dqn:  # the online network picks, the target network values (eval mode)
             best = forward(self.q_layers, next_obs).argmax(axis=1)
-            next_q = np.take_along_axis(forward(self.target_layers, next_obs), best[:, None], 1)[:, 0]
+            next_q = np.take_along_axis(forward(bootstrap, next_obs), best[:, None], 1)[:, 0]
         else:
-            next_q = forward(self.target_layers, next_obs).max(axis=1)
+            next_q = forward(bootstrap, next_obs).max(axis=1)
         target = reward + np.float32(self.gamma) * (np.float32(1.0) - done) * next_q
         (w1, b1), (w2, b2), (w3, b3) = self.q_layers
         z1 = obs @ w1.T
@@ -107,17 +116,25 @@ class FusedUpdate:
         q = h2 @ w3.T
         q += b3
         rows = np.arange(q.shape[0])
-        error = q[rows, action] - target
-        n = error.shape[0]
+        if self.all_outputs:
+            wanted = forward(self.q_layers, obs)
+            wanted[rows, action] = target
+            error = q - wanted
+        else:
+            error = q[rows, action] - target
+        n = error.size
         if self.huber:  # SmoothL1Loss(beta=1), mean
             absolute = np.abs(error)
             loss = float(np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean())
             g = np.clip(error, -1.0, 1.0) / np.float32(n)
         else:  # MSELoss, mean
-            loss = float(error @ error) / n
+            loss = float(error.ravel() @ error.ravel()) / n
             g = error * np.float32(2.0 / n)
-        dq = np.zeros_like(q)
-        dq[rows, action] = g
+        if self.all_outputs:
+            dq = g
+        else:
+            dq = np.zeros_like(q)
+            dq[rows, action] = g
         dz2 = dq @ w3
         dz2 *= z2 > 0
         if self.keep < 1.0:

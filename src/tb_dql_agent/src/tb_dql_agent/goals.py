@@ -12,6 +12,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tb_common.config import ConfigError
+from tb_dql_agent.config import TaskConfig
+
 Point = tuple[float, float]
 
 
@@ -183,3 +186,49 @@ class MapGoalSampler(ConstrainedGoalSampler):
 
     def describe(self) -> str:
         return f"map of {len(self.cells)} goal cells"
+
+
+class RobotisGoalGrid:
+    """turtlebot3_dqn's goals for stages 1-3 (respawnGoal.py): x and y drawn from -1.2 ... 1.2 m in 0.1 m steps,
+    redrawn within 0.4 m on both axes of the stage-2 cylinders at (±0.6, ±0.6) or of the reset pose (0, 0), or
+    within 1 m on both axes of the previous goal. ROBOTIS has no rule about the robot's own position (after a goal
+    the robot stands on the previous one). Worked in tenths of a metre so the bounds are exact."""
+
+    EXCLUDED = ((6, 6), (6, -6), (-6, 6), (-6, -6), (0, 0))
+
+    def __init__(self, max_tries: int = 1000):
+        self.max_tries = max_tries
+
+    @classmethod
+    def points(cls) -> list[Point]:
+        """Every goal the grid can give."""
+        cells = [(x, y) for x in range(-12, 13) for y in range(-12, 13)]
+        return [(x / 10, y / 10) for x, y in cells if not cls._excluded(x, y)]
+
+    @classmethod
+    def _excluded(cls, x: int, y: int) -> bool:
+        return any(abs(x - ox) <= 4 and abs(y - oy) <= 4 for ox, oy in cls.EXCLUDED)
+
+    def __call__(self, rng: np.random.Generator, previous: Point | None, robot: Point) -> Point:
+        for _ in range(self.max_tries):
+            x, y = int(rng.integers(-12, 13)), int(rng.integers(-12, 13))
+            if self._excluded(x, y):
+                continue
+            if previous is not None and abs(x - round(previous[0] * 10)) < 10 and abs(y - round(previous[1] * 10)) < 10:
+                continue
+            return (x / 10, y / 10)
+        raise ValueError(f"ROBOTIS goal grid: no goal 1 m from {previous} in {self.max_tries} draws")
+
+
+def world_goal_sampler(world, task: TaskConfig) -> ConstrainedGoalSampler | RobotisGoalGrid:
+    """A simulated world's goals as task.goal_sampling says: ours (the world's goal region) or ROBOTIS's grid, which
+    must lie in the world's free space with its goal clearance."""
+    if task.goal_sampling == "ours":
+        return WorldGoalSampler(world, task.goal_min_separation, task.goal_min_robot_distance)
+    blocked = [p for p in RobotisGoalGrid.points() if not world.is_free(*p, world.goals.clearance)]
+    if blocked:
+        raise ConfigError(
+            f"task.goal_sampling 'robotis': {len(blocked)} grid goals, e.g. {blocked[0]}, are not free with "
+            f"{world.goals.clearance} m clearance in world '{world.name}' (the grid is for a 4 x 4 m arena at (0, 0))"
+        )
+    return RobotisGoalGrid()

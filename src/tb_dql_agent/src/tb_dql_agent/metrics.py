@@ -20,7 +20,7 @@ class EpisodeMetrics:
     timeout: bool
     violations: int
     epsilon: float  # the ε the episode was played with
-    goal_rate: float  # cumulative goals reached / goals assigned, after this episode
+    goal_rate: float  # the goal rate the exploration rule read after this episode (cumulative by default)
     goal_rate_trend: float
     decision: str  # what the exploration method did to ε after this episode
     episode_return: float

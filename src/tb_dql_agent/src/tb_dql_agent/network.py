@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import torch
 from torch import nn
 
@@ -39,3 +41,13 @@ class QNetwork(nn.Module):
             return self.head(h)
         a = self.advantage(h)
         return self.value(h) + a - a.mean(dim=-1, keepdim=True)
+
+
+@torch.no_grad()
+def lecun_uniform_(network: nn.Module) -> None:
+    """Keras's `lecun_uniform` weights, U(±√(3 / fan_in)), and zero biases (turtlebot3_dqn's Dense layers)."""
+    for layer in network.modules():
+        if isinstance(layer, nn.Linear):
+            limit = math.sqrt(3.0 / layer.in_features)
+            layer.weight.uniform_(-limit, limit)
+            layer.bias.zero_()

@@ -33,15 +33,23 @@ def build_state(
     goal: tuple[float, float],
     range_max: float,
     out: np.ndarray,
+    scaled: bool = True,
 ) -> np.ndarray:
     """Fill `out` (364 float32) with: ranges / range_max, heading to goal / π, distance to goal / range_max,
     closest obstacle distance / range_max, heading to closest obstacle / π. Scaling keeps every input in about
-    [-1, 1]; the same function builds the state for every way of training and on the robot."""
+    [-1, 1]; the same function builds the state for every way of training and on the robot. Unscaled (ROBOTIS's
+    learner): metres and radians."""
     n = ranges.shape[0]
     x, y, yaw = pose
     k = int(np.argmin(ranges))
     obstacle_heading = (float(beam_angles[k]) + math.pi) % (2.0 * math.pi) - math.pi
     out[:n] = ranges
+    if not scaled:
+        out[n] = heading_to(x, y, yaw, *goal)
+        out[n + 1] = math.hypot(goal[0] - x, goal[1] - y)
+        out[n + 2] = float(ranges[k])
+        out[n + 3] = obstacle_heading
+        return out
     out[:n] *= 1.0 / range_max
     out[n] = heading_to(x, y, yaw, *goal) / math.pi
     out[n + 1] = math.hypot(goal[0] - x, goal[1] - y) / range_max

@@ -37,8 +37,8 @@ class Outcome:
 class NavigationTask:
     """One goal at a time; a reached goal is replaced at once and the episode goes on (§3.2)."""
 
-    def __init__(self, config: TaskConfig, beam_angles: np.ndarray, goal_sampler: GoalSampler):
-        self.config = config
+    def __init__(self, config: TaskConfig, beam_angles: np.ndarray, goal_sampler: GoalSampler, scaled: bool = True):
+        self.config, self.scaled = config, scaled
         self.beam_angles = np.asarray(beam_angles, dtype=np.float64)
         self.sample_goal = goal_sampler
         self.goal: tuple[float, float] | None = None
@@ -70,7 +70,9 @@ class NavigationTask:
     def observe(self, ranges: np.ndarray, pose: tuple[float, float, float]) -> np.ndarray:
         clean = sanitize_ranges(ranges, self.config.range_max, self.config.beams)
         self._clean = clean
-        return build_state(clean, self.beam_angles, pose, self.current_goal(), self.config.range_max, self.state)
+        return build_state(
+            clean, self.beam_angles, pose, self.current_goal(), self.config.range_max, self.state, self.scaled
+        )
 
     def step(
         self,
@@ -88,7 +90,7 @@ class NavigationTask:
         state = self.observe(ranges, pose)
         goal = self.current_goal()
         distance = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
-        heading = float(state[cfg.beams]) * math.pi
+        heading = float(state[cfg.beams]) * math.pi if self.scaled else float(state[cfg.beams])
         collision = collided or float(self._clean.min()) < cfg.collision_distance
         goal_reached = not collision and distance < cfg.goal_tolerance
         if collision:

@@ -17,10 +17,12 @@ from tb_dql_agent.assisted import AssistedCredit
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
 from tb_dql_agent.env import Env, EpisodeInterruptedError
+from tb_dql_agent.evaluation import GreedyEvaluation
 from tb_dql_agent.exploration import (
     DynamicEpsilon,
     EpisodeSummary,
     Exploration,
+    GoalRate,
     ScenarioBased,
     StaticDecay,
     ViolationCounter,
@@ -40,23 +42,37 @@ def make_exploration(cfg: ExplorationConfig) -> Exploration:
         goal_rate_threshold=cfg.dynamic_goal_rate,
         max_violations=cfg.dynamic_max_violations,
         rate=cfg.dynamic_rate,
+        subtractive=cfg.epsilon_step == "subtractive",
         **common,
     )
 
 
 class Trainer:
-    def __init__(self, config: TrainConfig, env: Env, goal_sampler: GoalSampler, learn: bool = True):
+    def __init__(
+        self,
+        config: TrainConfig,
+        env: Env,
+        goal_sampler: GoalSampler,
+        learn: bool = True,
+        agent: DQNAgent | None = None,
+    ):
+        """agent: play another trainer's network (greedy evaluation) instead of creating and seeding one."""
         self.config, self.env, self.learn = config, env, learn
         seed = config.run.seed
         torch.set_num_threads(config.run.torch_threads)
         torch.set_flush_denormal(True)  # RMSprop's running averages of tiny gradients go denormal and slow every op
         self.rng = np.random.default_rng(seed)  # actions and goals
-        self.task = NavigationTask(config.task, env.beam_angles, goal_sampler)
-        self.agent = DQNAgent(config.learner, self.task.obs_dim, N_ACTIONS, seed=seed)
+        # ROBOTIS feeds raw metres and radians
+        self.task = NavigationTask(config.task, env.beam_angles, goal_sampler, scaled=not config.learner.robotis)
+        self.agent = agent or DQNAgent(config.learner, self.task.obs_dim, N_ACTIONS, seed=seed)
         capacity = config.learner.replay_capacity if learn else 2
         self.replay = ReplayBuffer(capacity, self.task.obs_dim, config.learner.replay_dtype, seed=seed + 1)
         self.exploration = make_exploration(config.exploration)
-        self.violations = ViolationCounter(config.exploration.violation_window)
+        ex = config.exploration
+        self.violations = ViolationCounter(ex.violation_window, per_streak=ex.violation_count == "streak")
+        self.goal_rate = GoalRate(ex.goal_rate, ex.goal_rate_window)
+        # ROBOTIS stores a timeout as a terminal transition; ours is a truncation
+        self.timeout_terminal = config.learner.robotis
         self.credit = AssistedCredit.from_config(config.learner)
         self.metrics: list[EpisodeMetrics] = []
         self.total_goals = 0
@@ -130,7 +146,8 @@ class Trainer:
                     continues = False  # the skipped step breaks the chain of shared observations
                 else:
                     # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
-                    self.replay.add(obs, credited, reward, next_obs, outcome.collision, continues)
+                    terminal = outcome.collision or (self.timeout_terminal and outcome.timeout)
+                    self.replay.add(obs, credited, reward, next_obs, terminal, continues)
                     continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
                     loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
@@ -140,10 +157,12 @@ class Trainer:
                 break
             if self.stop_requested:
                 return None
+        if self.learn:
+            self.agent.end_episode()
         self.total_goals += goals
         self.goals_assigned += assigned
         self.env_steps += steps
-        goal_rate = self.total_goals / self.goals_assigned
+        goal_rate = self.goal_rate.update(goals, assigned, self.total_goals, self.goals_assigned)
         previous_rate = self.metrics[-1].goal_rate if self.metrics else 0.0
         summary = EpisodeSummary(goal_rate, goal_rate - previous_rate, violations)
         decision = self.exploration.end_episode(summary) if epsilon is None else "eval"
@@ -211,6 +230,7 @@ class Trainer:
             self.exploration.load_state_dict(state["exploration"])
             self.total_goals, self.goals_assigned, self.env_steps = (int(v) for v in state["counters"])
             self.metrics = [EpisodeMetrics(**m) for m in state["metrics"]]
+            self.goal_rate.restore([(m.goals, m.goals + 1) for m in self.metrics])
             self.rng.bit_generator.state = state["rng"]
             self.replay.rng.bit_generator.state = state["replay_rng"]
             torch.set_rng_state(state["torch_rng"])
@@ -227,19 +247,25 @@ def train(
     resume: bool = False,
     on_episode: Callable[[EpisodeMetrics], None] | None = None,
     init_from: Path | None = None,
+    greedy: GreedyEvaluation | None = None,
 ) -> list[EpisodeMetrics]:
     """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested.
 
     init_from: start from another run's networks (a simulation checkpoint on the robot) with this run's own
-    episode counter, ε and replay; ignored when resuming this run's checkpoint."""
+    episode counter, ε and replay; ignored when resuming this run's checkpoint.
+    greedy: evaluation rounds every run.greedy_every episodes, into greedy.csv."""
     cfg = trainer.config.run
     out_dir.mkdir(parents=True, exist_ok=True)
-    ckpt, csv_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv"
+    ckpt, csv_path, greedy_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv", out_dir / "greedy.csv"
     if resume and ckpt.exists():
         trainer.load_state_dict(load_checkpoint(ckpt), str(ckpt), resume=True)
+        if greedy is not None:
+            greedy.resume(greedy_path, trainer.episode)
     elif init_from is not None:
         trainer.load_state_dict(load_checkpoint(init_from), str(init_from), resume=False)
     write_metrics_csv(trainer.metrics, csv_path)
+    if greedy is not None:
+        greedy.write(greedy_path)
     started = time.monotonic()
 
     def save() -> None:
@@ -252,6 +278,9 @@ def train(
         append_metrics_row(m, csv_path)
         if on_episode:
             on_episode(m)
+        if greedy is not None and greedy.due(m.episode):
+            greedy.play(trainer.agent, m.episode)
+            greedy.write(greedy_path)
         if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
             save()
         if trainer.stop_requested:

@@ -21,7 +21,15 @@ def _batch(rng, n=64, dim=364):
 
 @pytest.mark.parametrize(
     "changes",
-    [{}, {"loss": "huber"}, {"double_dqn": True}, {"dropout": 0.0}, {"target_update": 3}],
+    [
+        {},
+        {"loss": "huber"},
+        {"double_dqn": True},
+        {"dropout": 0.0},
+        {"target_update": 3},
+        {"robotis": True, "target_update": 4},
+        {"robotis": True, "loss": "huber", "double_dqn": True},
+    ],
 )
 def test_fused_update_equals_autograd(changes):
     """Same seed, same batches: the hand-written update and autograd + torch.optim end in the same weights and

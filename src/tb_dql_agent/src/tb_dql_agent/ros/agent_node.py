@@ -16,7 +16,7 @@ import rospy
 from tb_common.config import ConfigError
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import TrainConfig
-from tb_dql_agent.goals import MapGoalSampler, PointGoalSampler, WorldGoalSampler, parse_points
+from tb_dql_agent.goals import MapGoalSampler, PointGoalSampler, parse_points, world_goal_sampler
 from tb_dql_agent.metrics import EpisodeMetrics, write_metrics_csv
 from tb_dql_agent.ros.config import AgentNodeConfig, node_config
 from tb_dql_agent.ros.env import RosEnv
@@ -35,7 +35,11 @@ def goal_sampler(node: AgentNodeConfig, config: TrainConfig) -> GoalSampler:
         # runs without the simulator installed.
         from tb_stage_sim.world import load_world
 
-        return WorldGoalSampler(load_world(config.run.world), task.goal_min_separation, task.goal_min_robot_distance)
+        return world_goal_sampler(load_world(config.run.world), task)
+    if task.goal_sampling != "ours":
+        raise ValueError(
+            f"task.goal_sampling {task.goal_sampling!r} needs ~goal_source 'world', got {node.goal_source!r}"
+        )
     if node.goal_source == "list":
         if not node.goals:
             raise ValueError(f"~goal_source is 'list' but {rospy.resolve_name('~goals')} is not set")
@@ -122,6 +126,11 @@ def main() -> int:
     try:
         node = node_config(rospy.get_param("~", {}), f"{rospy.get_name()} parameters")
         config = node.train_config()
+        if config.run.greedy_every:  # its rounds need an environment of their own, which the graph has not
+            raise ConfigError(
+                f"run.greedy_every: greedy evaluation runs in-process only, expected 0, got "
+                f"{config.run.greedy_every}"
+            )
         env = connect_env(node, config.task.beams)
         sampler = goal_sampler(node, config)
         trainer = Trainer(config, env, sampler, learn=not node.evaluate)
