@@ -78,11 +78,12 @@ def method_summary(runs: list[dict[str, np.ndarray]], greedy: list[dict[str, np.
     }
 
 
-def summary(variant: Variant, episodes: int, by_method: dict, greedy: dict) -> dict:
+def summary(variant: Variant, config: str, episodes: int, by_method: dict, greedy: dict) -> dict:
     return {
         "variant": variant.name,
         "description": variant.description,
         "noise": variant.noise,
+        "config": config,
         "train": variant.train,
         "episodes": episodes,
         "intervals": "mean and 95 % t-interval across seeds (a run whose value is undefined is left out: n of 'of')",
@@ -131,11 +132,11 @@ def check_protocol(out: Path, protocol: dict) -> None:
     path = out / "protocol.json"
     if path.exists():
         saved = json.loads(path.read_text())
-        if saved != protocol:
-            raise ConfigError(
-                f"{path}: {out} holds runs of variant {saved.get('variant')!r} (noise {saved.get('noise')!r}), "
-                f"not {protocol['variant']!r} (noise {protocol['noise']!r}); choose another --out"
-            )
+        differ = sorted(k for k in set(saved) | set(protocol) if saved.get(k) != protocol.get(k))
+        if differ:
+            was = ", ".join(f"{k} {saved.get(k)!r}" for k in differ)
+            now = ", ".join(f"{k} {protocol.get(k)!r}" for k in differ)
+            raise ConfigError(f"{path}: {out} holds runs of {was}, not {now}; choose another --out")
         return
     out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(protocol, indent=2, sort_keys=True) + "\n")
@@ -149,7 +150,8 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         variant = resolve(args)
         out = Path(args.out)
-        check_protocol(out, {"variant": variant.name, "noise": variant.noise, "train": variant.train})
+        protocol = {"variant": variant.name, "noise": variant.noise, "train": variant.train, "config": args.config}
+        check_protocol(out, protocol)
     except ConfigError as exc:
         print(f"fig4: {exc}", file=sys.stderr)
         return 2
@@ -188,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     png = plot_fig4(by_method, out / "fig4.png", greedy={m: g for m, g in greedy.items() if g})
     table = markdown_table(summary_table(by_method))
     (out / "fig4_table.md").write_text(table + "\n")
-    result = summary(variant, args.episodes, by_method, greedy)
+    result = summary(variant, args.config, args.episodes, by_method, greedy)
     (out / "fig4_summary.json").write_text(json.dumps(result, indent=2) + "\n")
     print(png)
     print(out / "fig4_summary.json")

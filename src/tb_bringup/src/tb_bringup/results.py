@@ -165,13 +165,16 @@ def plot_fig4(
         rounds = greedy_rounds(method_runs)
         after = [r["after_episode"] for r in rounds]
         stats = [r["goals_per_episode"] for r in rounds]
-        means = [s["mean"] for s in stats]
-        color = COLORS.get(method)
-        ax.plot(after, means, "o-", color=color, label=LABELS.get(method, method))
-        if all(s["ci95"] for s in stats):
-            lows, highs = [max(s["ci95"][0], 0.0) for s in stats], [s["ci95"][1] for s in stats]
-            ax.fill_between(after, lows, highs, color=color, alpha=0.2, lw=0)
-    if not greedy:
+        means = np.array([s["mean"] for s in stats], dtype=float)
+        # the 95 % interval as error bars (clipped at 0 goals); none with a single run
+        lows = np.array([max(s["ci95"][0], 0.0) if s["ci95"] else m for s, m in zip(stats, means, strict=True)])
+        highs = np.array([s["ci95"][1] if s["ci95"] else m for s, m in zip(stats, means, strict=True)])
+        yerr = np.vstack([means - lows, highs - means])
+        label = f"{LABELS.get(method, method)} (n={len(method_runs)})"
+        ax.errorbar(after, means, yerr=yerr, fmt="o-", capsize=3, color=COLORS.get(method), label=label)
+    if greedy:
+        ax.legend(fontsize=8)
+    else:
         ax.text(0.5, 0.5, "no greedy evaluation", ha="center", va="center", transform=ax.transAxes, color="grey")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()

@@ -113,7 +113,7 @@ def test_fig4_writes_the_summary(tmp_path, capsys):
     assert (out / "fig4.png").stat().st_size > 0
     # The same directory with another protocol is refused, the runs already there are not mixed with it.
     assert fig4_main([*args, "--noise", "none", "--out", str(out)]) == 2
-    assert "holds runs of variant 'quick' (noise 'gazebo')" in capsys.readouterr().err
+    assert "holds runs of noise 'gazebo', not noise 'none'; choose another --out" in capsys.readouterr().err
 
 
 def test_variant_list_names_every_variant(capsys):

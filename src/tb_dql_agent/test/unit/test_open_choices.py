@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 import torch
+from test_fused import _batch as fused_batch
 
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.config import LearnerConfig, TaskConfig
@@ -91,15 +92,8 @@ def test_robotis_learner_initialises_like_keras():
     assert float(DQNAgent(LearnerConfig(), 364, 5, seed=0).q.head.bias.detach().abs().max()) > 0  # torch's init
 
 
-def _batch(seed, n=32, dim=6):
-    rng = np.random.default_rng(seed)
-    return (
-        rng.random((n, dim), dtype=np.float32),
-        rng.integers(0, 5, n),
-        rng.normal(size=n).astype(np.float32),
-        rng.random((n, dim), dtype=np.float32),
-        (rng.random(n) < 0.2).astype(np.float32),
-    )
+def _batch(seed):
+    return fused_batch(np.random.default_rng(seed), n=32, dim=6)
 
 
 @pytest.mark.parametrize("fused", [True, False])
