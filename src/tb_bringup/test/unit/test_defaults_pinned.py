@@ -4,14 +4,22 @@ options (data/*.csv), which the defaults must still give bit for bit."""
 import csv
 from pathlib import Path
 
+import pytest
 from bringup_helpers import small_config
 
 from tb_bringup.train import build
 from tb_bringup.train import main as train_main
+from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.trainer import train
 from tb_stage_sim.config import SimConfig
 
 DATA = Path(__file__).parent / "data"
+NEW_FIELDS = {
+    "task": ["goal_sampling"],
+    "learner": ["robotis"],
+    "exploration": ["goal_rate", "goal_rate_window", "epsilon_step", "violation_count"],
+    "run": ["greedy_every", "greedy_episodes"],
+}
 
 
 def rows(path):
@@ -30,3 +38,17 @@ def test_a_small_scenario_run_gives_the_pinned_episodes(tmp_path):
     )
     train(build(config, SimConfig()), tmp_path)
     assert rows(tmp_path / "metrics.csv") == rows(DATA / "train_small_scenario_12.csv")
+
+
+def test_a_checkpoint_written_before_the_options_existed_resumes(tmp_path):
+    train(build(small_config(run={"episodes": 2}), SimConfig()), tmp_path)
+    state = load_checkpoint(tmp_path / "checkpoint.pt")
+    for section, names in NEW_FIELDS.items():
+        for name in names:
+            del state["config"][section][name]
+    save_checkpoint(state, tmp_path / "checkpoint.pt")
+    resumed = build(small_config(run={"episodes": 3}), SimConfig())
+    assert [m.episode for m in train(resumed, tmp_path, resume=True)] == [1, 2, 3]
+    changed = build(small_config(run={"episodes": 3}, exploration={"goal_rate": "episode"}), SimConfig())
+    with pytest.raises(CheckpointError, match=r"different exploration settings: \['goal_rate'\]"):
+        train(changed, tmp_path, resume=True)

@@ -219,8 +219,11 @@ class Trainer:
                 "learner": ["hidden", "dueling"],
             }
         )
+        # A field added since the checkpoint was written reads as its default, which is what that run used.
+        defaults = asdict(TrainConfig())
         for section, names in keys.items():
-            diff = sorted(k for k in names if saved.get(section, {}).get(k) != current[section][k])
+            was = saved.get(section, {})
+            diff = sorted(k for k in names if was.get(k, defaults[section][k]) != current[section][k])
             if diff:
                 raise CheckpointError(f"{source}: checkpoint was trained with different {section} settings: {diff}")
         try:
