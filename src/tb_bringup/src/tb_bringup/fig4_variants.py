@@ -93,9 +93,15 @@ def load_variants(path: str | Path | None = None, base_config: str | Path | None
                 raise ConfigError(f"{where}: train.{section}.{taken[0]} is set by the runner, not by a variant")
         variant = Variant(str(name), str(spec.get("description", "")), noise, merge(common, train))
         try:
-            variant.config(base)
+            config = variant.config(base)
         except ConfigError as exc:
             raise ConfigError(f"{where}: {exc}") from None
+        window_set = "goal_rate_window" in _mapping(variant.train.get("exploration"), f"{where}: train.exploration")
+        if window_set and config.exploration.goal_rate != "window":
+            raise ConfigError(
+                f"{where}: train.exploration.goal_rate_window is set but exploration.goal_rate is "
+                f"{config.exploration.goal_rate!r}: the window is read only by goal_rate 'window'"
+            )
         variants[str(name)] = variant
     default = data.get("default", next(iter(variants)))
     if default not in variants:

@@ -137,6 +137,11 @@ def test_variant_list_names_every_variant(capsys):
             "  bad: {train: {exploration: {goal_rate: window, goal_rate_window: 0}}}\n",
             r"variant 'bad': .*'exploration.goal_rate_window': expected a positive integer \(episodes\), got 0",
         ),
+        (
+            [],
+            "  bad: {train: {exploration: {goal_rate: episode, goal_rate_window: 20}}}\n",
+            r"variant 'bad': train.exploration.goal_rate_window is set but exploration.goal_rate is 'episode'",
+        ),
         ([], "  bad: {noise: loud}\n", r"variant 'bad': noise 'loud': expected one of \['gazebo'"),
         ([], "  bad: {train: {run: {seed: 3}}}\n", r"variant 'bad': train.run.seed is set by the runner"),
         (["--noise", "loud"], "", r"--noise 'loud': expected one of"),

@@ -49,7 +49,7 @@ class GoalRate:
     def restore(self, episodes: list[tuple[int, int]]) -> None:
         """Continue after these episodes' (goals, assigned), oldest first (a resumed run's metrics)."""
         self.recent.clear()
-        self.recent.extend(episodes[len(episodes) - (self.recent.maxlen or 0) :])
+        self.recent.extend(episodes)  # the deque keeps the last `window`
 
 
 @dataclass(frozen=True)

@@ -64,15 +64,14 @@ class Trainer:
         self.rng = np.random.default_rng(seed)  # actions and goals
         # ROBOTIS feeds raw metres and radians
         self.task = NavigationTask(config.task, env.beam_angles, goal_sampler, scaled=not config.learner.robotis)
-        self.agent = agent or DQNAgent(config.learner, self.task.obs_dim, N_ACTIONS, seed=seed)
+        self.agent = agent if agent is not None else DQNAgent(config.learner, self.task.obs_dim, N_ACTIONS, seed=seed)
         capacity = config.learner.replay_capacity if learn else 2
         self.replay = ReplayBuffer(capacity, self.task.obs_dim, config.learner.replay_dtype, seed=seed + 1)
         self.exploration = make_exploration(config.exploration)
         ex = config.exploration
         self.violations = ViolationCounter(ex.violation_window, per_streak=ex.violation_count == "streak")
         self.goal_rate = GoalRate(ex.goal_rate, ex.goal_rate_window)
-        # ROBOTIS stores a timeout as a terminal transition; ours is a truncation
-        self.timeout_terminal = config.learner.robotis
+        self.timeout_terminal = config.learner.robotis  # ROBOTIS stores a timeout as a terminal transition
         self.credit = AssistedCredit.from_config(config.learner)
         self.metrics: list[EpisodeMetrics] = []
         self.total_goals = 0
@@ -145,7 +144,8 @@ class Trainer:
                 if credited is None:
                     continues = False  # the skipped step breaks the chain of shared observations
                 else:
-                    # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'.
+                    # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'
+                    # (unless ROBOTIS's learner is asked for).
                     terminal = outcome.collision or (self.timeout_terminal and outcome.timeout)
                     self.replay.add(obs, credited, reward, next_obs, terminal, continues)
                     continues = True
