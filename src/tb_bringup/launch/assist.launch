@@ -10,6 +10,7 @@
   <arg name="assisted_replay" default="executed" doc="what replay stores when the DWA drove: executed, skip or dqn"/>
   <arg name="takeover_distance" default="0.17"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
+  <arg name="evaluate" default="" doc="path of a checkpoint: greedy evaluation (out/eval.csv) instead of training"/>
   <arg name="respawn" default="false"
        doc="restart the simulator, SLAM, the arbiter and the agent if one dies; the agent then resumes its run"/>
   <arg name="required" default="true"/>
@@ -54,6 +55,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="out" value="$(arg out)"/>
     <arg name="reset" value="$(arg reset)"/>
+    <arg name="evaluate" value="$(arg evaluate)"/>
     <arg name="resume" value="$(eval str(arg('resume')).lower() == 'true' or str(arg('respawn')).lower() == 'true')"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="assisted_replay" value="$(arg assisted_replay)"/>

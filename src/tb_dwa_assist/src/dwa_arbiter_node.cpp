@@ -237,9 +237,8 @@ class Arbiter {
       // never on the one the previous decision used: topics arrive on separate connections, in any order. None
       // within the wait means the simulator is not stepping (its /clock stops with it, so sim-time ages cannot say).
       std::unique_lock<std::mutex> lock(mutex_);
-      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return scan_ && scan_->header.stamp > used_scan_ && odom_ && odom_->header.stamp >= scan_->header.stamp;
-      });
+      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500),
+                                   [&] { return scan_ && scan_->header.stamp > used_scan_ && odomOfScan(); });
     }
     tb_msgs::ArbiterState state;
     state.dqn_cmd = dqn;
@@ -301,7 +300,7 @@ class Arbiter {
     in.pose = pose;
     in.current = {odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
     in.scan = scanView();
-    in.now = ros::Time::now().toSec();
+    in.now = clockNow().toSec();
     in.target = target;
     in.has_goal = has_goal;
     in.rotate_first = rotate_first;
@@ -337,6 +336,15 @@ class Arbiter {
     }
     return true;
   }
+
+  // The controller's time. In lockstep the latest scan's stamp: the clock stands at it while nodes think, but
+  // /clock comes on its own connection and can lag a step behind, which would move stuck and recovery timers (and
+  // the drive-home timeout) by a period from one run to the next. On a robot, the clock. Called with mutex_ held.
+  ros::Time clockNow() const { return p_.sync_to_clock && scan_ ? scan_->header.stamp : ros::Time::now(); }
+
+  // The odometry of the latest scan's instant has come (in lockstep it is published just before the scan, on its
+  // own connection: deciding without it would use the previous step's velocity).
+  bool odomOfScan() const { return odom_ && odom_->header.stamp >= scan_->header.stamp; }
 
   ros::Time scanStamp() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -428,7 +436,10 @@ class Arbiter {
     limits.timeout = goal->timeout > 0 ? goal->timeout : p_.home_timeout;
     limits.no_sensor_abort = p_.no_sensor_abort;
     limits.wall_limit = std::max(30.0, limits.timeout * 5);
-    const ros::Time start = ros::Time::now();
+    const ros::Time start = [this] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return clockNow();
+    }();
     driving_home_ = true;
     struct Done {
       std::atomic<bool>& flag;
@@ -451,7 +462,7 @@ class Arbiter {
       state.reason = "waiting for a scan after the goal";
       publish(geometry_msgs::Twist(), state);
       answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return scan_ && scan_->header.stamp > before;
+        return scan_ && scan_->header.stamp > before && odomOfScan();
       }) || !p_.sync_to_clock;
     }
     ros::Time last_scan;
@@ -474,7 +485,7 @@ class Arbiter {
       status.preempt_requested = action_->isPreemptRequested();
       status.time_jumped = time_jumped_;
       status.since_fresh_wall = (ros::WallTime::now() - fresh_at).toSec();
-      status.elapsed = (ros::Time::now() - start).toSec();
+      status.elapsed = (clockNow() - start).toSec();
       status.elapsed_wall = (ros::WallTime::now() - wall_start).toSec();
       result.distance = status.remaining;
       tb::DriveHomeOutcome outcome = tb::judgeDriveHome(status, limits);
@@ -518,7 +529,7 @@ class Arbiter {
       action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
       answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return scan_ && scan_->header.stamp > last_scan;
+        return scan_ && scan_->header.stamp > last_scan && odomOfScan();
       }) || !p_.sync_to_clock;
     }
   }

@@ -1,14 +1,18 @@
-"""Fig. 6 reproduced in simulation: DQL behind the DWA arbiter vs DQL alone in maze_physical, through the ROS graph.
+"""Fig. 6 reproduced in simulation: DQL behind the DWA arbiter vs DQL alone in maze_physical.
 
-    python -m tb_bringup.fig6 --out runs/fig6 --seeds 5
+    python -m tb_bringup.fig6 --backend inprocess --noise gazebo --seeds 10 --episodes 77 --out runs/fig6
 
-The physical experiment's protocol (§5): a map is built first with tb_slam (mapping.launch, with the chosen LiDAR and
-odometry noise profile, `stress` by default), then each run trains from scratch for 77 episodes on that map,
-localizing with tb_slam, in lockstep with the simulator: simulator + map server + SLAM (localization) + DWA arbiter +
-agent, every one a real node. Both arms are reset by the arbiter's drive-home action; when a drive home fails the
-simulator's reset service teleports the robot (counted in each run's resets.json and in the table). The DQL-alone arm
-runs the same graph with the takeover distance at 0, so only the takeover differs. Each run gets its own ROS master;
-finished runs are left alone.
+The physical experiment's protocol (§5): a map is built first with tb_slam (on the maze tour, with the chosen noise
+profile), then each run trains from scratch for 77 episodes on that map, localizing with tb_slam; both arms are reset
+by the arbiter's drive home, and when a drive home fails the simulator's reset teleports the robot (counted). The
+DQL-alone arm is the same loop with the takeover distance at 0, so only the takeover differs. After training, each
+run's final checkpoint is evaluated greedily (ε 0, arbiter off). `--map-source world` replaces the map and the
+localization with the world's raster and ground-truth map -> odom.
+
+Backends: `inprocess` runs tb_bringup.assist_env (the simulator, tb_slam and tb_dwa_core in one deterministic
+process per run: the same seed gives the same numbers); `graph` runs assist.launch (every part a real node, its own
+ROS master per run). Both write DIR/<arm>/seed_<k>/ (metrics.csv, resets.json, checkpoint.pt, eval.csv) and
+DIR/fig6_summary.json; finished runs are left alone.
 """
 
 from __future__ import annotations
@@ -19,18 +23,63 @@ import os
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-import numpy as np
+import yaml
 
 from tb_bringup.analyze import plot_fig6
-from tb_bringup.results import markdown_table, mean_ci, read_metrics
+from tb_bringup.assist_train import AssistRun, run_one
+from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
+from tb_bringup.results import markdown_table
+from tb_common.paths import share
 from tb_dql_agent.config import METHODS
 from tb_stage_sim.config import noise_profiles
 
-ARMS = {"dwa": ("DQL + DWA", 0.17), "alone": ("DQL alone", 0.0)}
 PAPER = {"DQL + DWA": 28, "DQL alone": 2}  # Fig. 6: cumulative goals after 77 episodes on the robot
+LOCALIZATION = {"saved": "saved_map", "world": "ground_truth", "slam": "slam_mapping"}
+
+
+def takeover_distance() -> float:
+    """The arbiter's shipped takeover distance (config/dwa.yaml): the DQL + DWA arm's."""
+    return float(yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text())["takeover_distance"])
+
+
+def arm_takeover(arm: str) -> float:
+    return takeover_distance() if arm == "dql_dwa" else 0.0
+
+
+def code_version() -> str | None:
+    try:
+        done = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--tags"],
+            cwd=share("tb_bringup"),
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return done.stdout.strip() or None
+
+
+# --- the map ---------------------------------------------------------------------------------------------------
+def build_map_inprocess(out: Path, noise: str, seed: int = 0) -> Path:
+    """tb_slam mapping on the maze tour in-process (mapping.launch's twin), saved as map_saver does."""
+    from tb_bringup.assist_train import slam_localization_config
+    from tb_bringup.slam_tour import run_tour
+    from tb_slam.mapio import save_map
+    from tb_stage_sim.config import noise_profile
+    from tb_stage_sim.driver import MAZE_LOOP
+    from tb_stage_sim.world import load_world
+
+    base = out / "map" / "maze"
+    if not base.with_suffix(".yaml").exists():
+        base.parent.mkdir(parents=True, exist_ok=True)
+        sim_config = noise_profile(noise)
+        mapping = run_tour(load_world("maze_physical"), MAZE_LOOP, slam_localization_config(), sim_config, seed=seed)
+        save_map(base, mapping.slam.occupancy(), mapping.slam.spec)
+    return base.with_suffix(".yaml")
 
 
 def roslaunch(args: list[str], port: int, log: Path, timeout: float) -> int:
@@ -54,18 +103,12 @@ def roslaunch(args: list[str], port: int, log: Path, timeout: float) -> int:
             return -1
 
 
-def episodes_done(run: Path) -> int:
-    try:
-        return len(read_metrics(run / "metrics.csv")["episode"])
-    except (OSError, ValueError):
-        return 0
-
-
-def build_map(out: Path, port: int, seed: int, timeout: float) -> Path:
+def build_map_graph(out: Path, noise: str, port: int, seed: int, timeout: float) -> Path:
     base = out / "map" / "maze"
     if not base.with_suffix(".yaml").exists():
+        launch = ["tb_bringup", "mapping.launch", f"save:={base}", "real_time_factor:=4"]
         code = roslaunch(
-            ["tb_slam", "mapping.launch", f"save:={base}", "real_time_factor:=4", f"seed:={seed}"],
+            [*launch, f"seed:={seed}", f"noise:={noise}"],
             port,
             out / "map" / "mapping.log",
             timeout,
@@ -75,120 +118,198 @@ def build_map(out: Path, port: int, seed: int, timeout: float) -> Path:
     return base.with_suffix(".yaml")
 
 
-def run_arm(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | None, port: int) -> str:
-    run = Path(args.out) / f"{arm}_s{seed}"
-    launch = [
-        "tb_dwa_assist",
+# --- one run ---------------------------------------------------------------------------------------------------
+def run_dir(out: Path, arm: str, seed: int) -> Path:
+    return out / arm / f"seed_{seed}"
+
+
+def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | None, port: int) -> str:
+    run = run_dir(Path(args.out), arm, seed)
+    common = [
+        "tb_bringup",
         "assist.launch",
         "world:=maze_physical",
         f"noise:={args.noise}",
         f"seed:={seed}",
         f"method:={args.method}",
-        f"episodes:={args.episodes}",
-        f"out:={run}",
-        f"takeover_distance:={ARMS[arm][1]}",
         f"map_source:={args.map_source}",
         f"overrides:={args.overrides}",
-        "resume:=true",
+        *([f"map:={map_yaml}"] if map_yaml is not None else []),
     ]
-    if map_yaml is not None:
-        launch.append(f"map:={map_yaml}")
-    if args.record:
-        launch.append("record:=true")
+    train = [*common, f"episodes:={args.episodes}", f"out:={run}", f"takeover_distance:={arm_takeover(arm)}"]
+    train += ["resume:=true", *(["record:=true"] if args.record else [])]
     started = time.monotonic()
-    code = roslaunch(launch, port, run / "launch.log", args.timeout)
+    code = roslaunch(train, port, run / "launch.log", args.timeout)
     done = episodes_done(run)
+    if done >= args.episodes and args.eval_episodes > 0 and not (run / "eval.csv").exists():
+        # the final checkpoint, greedy, with the arbiter only driving home
+        evaluate = [*common, f"episodes:={args.eval_episodes}", f"out:={run / 'eval'}", "takeover_distance:=0.0"]
+        roslaunch([*evaluate, f"evaluate:={run / 'checkpoint.pt'}"], port, run / "eval.log", args.timeout)
+        if (run / "eval" / "eval.csv").exists():
+            (run / "eval" / "eval.csv").replace(run / "eval.csv")
     status = "ok" if done >= args.episodes else f"incomplete (exit {code}, see {run / 'launch.log'})"
-    return f"{ARMS[arm][0]} seed {seed}: {done} episodes in {time.monotonic() - started:.0f} s, {status}"
+    return f"{ARMS[arm]} seed {seed}: {done} episodes in {time.monotonic() - started:.0f} s, {status}"
 
 
-def table(by_arm: dict[str, list[dict[str, np.ndarray]]], resets: dict[str, list[dict]]) -> str:
-    def stat(values) -> str:
-        v = [np.array([x], dtype=float) for x in values]
-        mean, lo, hi = mean_ci(v)
-        return f"{mean[0]:.1f} [{lo[0]:.1f}, {hi[0]:.1f}]" if len(v) > 1 else f"{mean[0]:.1f}"
+def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | None) -> AssistRun:
+    return AssistRun(
+        seed=seed,
+        episodes=args.episodes,
+        takeover_distance=arm_takeover(arm),
+        noise=args.noise,
+        method=args.method,
+        localization=LOCALIZATION[args.map_source],
+        map_yaml=str(map_yaml or ""),
+        eval_episodes=args.eval_episodes,
+        overrides=yaml.safe_load(args.overrides) or None,
+    )
+
+
+def run_inprocess(run: AssistRun, arm: str, out: Path) -> str:
+    info = run_one(run, out)
+    return (
+        f"{ARMS[arm]} seed {run.seed}: {run.episodes} episodes in {info['train_wall']:.0f} s "
+        f"({info['sim_steps']} simulator steps), greedy evaluation {info['eval_wall']:.0f} s"
+    )
+
+
+# --- the table -------------------------------------------------------------------------------------------------
+def table(summary: dict) -> str:
+    def interval(arm: dict) -> str:
+        lo, hi = arm["goals_ci95"]
+        return f"{arm['goals_mean']:.1f} [{lo:.1f}, {hi:.1f}]" if arm["seeds"] > 1 else f"{arm['goals_mean']:.1f}"
+
+    def number(value, digits: int = 2) -> str:
+        return "—" if value is None else f"{value:.{digits}f}" if isinstance(value, float) else str(value)
 
     rows = []
-    for arm, runs in by_arm.items():
-        n = min(len(r["episode"]) for r in runs)
-        failed = sum(r["failed"] for r in resets.get(arm, []))
-        total = sum(r["drive_home"] for r in resets.get(arm, []))
+    for key, arm in summary["arms"].items():
+        label = ARMS[key]
         rows.append(
             {
-                "arm": arm,
-                "runs": str(len(runs)),
-                "episodes": str(n),
-                "cumulative goals (mean [95% CI])": stat(r["total_goals"][n - 1] for r in runs),
-                "paper (robot)": str(PAPER.get(arm, "")),
-                "collisions": stat(r["collision"][:n].sum() for r in runs),
-                "takeovers / episode": stat(r.get("takeovers", np.zeros(n))[:n].mean() for r in runs),
-                "DWA steps / episode": stat(r["assisted_steps"][:n].mean() for r in runs),
-                "steps / episode": stat(r["steps"][:n].mean() for r in runs),
-                "drive-home resets failed → teleport": f"{failed} of {total}",
+                "arm": label,
+                "runs": str(arm["seeds"]),
+                "episodes": str(arm["episodes"]),
+                "cumulative goals (mean [95% CI])": interval(arm),
+                "paper (robot)": str(PAPER.get(label, "")),
+                "goals on DWA steps": number(arm["goals_on_dwa_steps"], 1),
+                "collision episodes": number(arm["collision_episode_fraction"]),
+                "contacts": number(arm["contacts"]),
+                "takeovers / episode": number(arm["takeovers_per_episode"]),
+                "DWA steps / episode": number(arm["dwa_steps_per_episode"], 1),
+                "drive-home failures → teleport": f"{number(arm['drive_home_failures'])} of "
+                f"{number(arm['drive_home_attempts'])}",
+                "greedy goals (ε 0, no DWA)": number(arm["greedy_goals_mean"], 1),
             }
         )
     return markdown_table(rows)
 
 
-def main(argv: list[str] | None = None) -> int:
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", default="runs/fig6", help="map/, one sub-directory per arm and seed, fig6.png, table")
+    p.add_argument("--backend", default="inprocess", choices=("inprocess", "graph"))
+    p.add_argument("--out", default="runs/fig6", help="map/, DIR/<arm>/seed_<k>/, fig6_summary.json, fig6.png")
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=77, help="the paper's physical run: 77")
+    p.add_argument("--eval-episodes", type=int, default=20, help="greedy episodes of each final checkpoint (0: none)")
     p.add_argument("--arms", nargs="+", default=list(ARMS), choices=list(ARMS))
     p.add_argument("--method", default="dynamic", choices=METHODS)
     p.add_argument(
         "--map-source",
         default="saved",
-        choices=("saved", "slam", "world"),
-        help="saved: map built first, then localization (default); slam: live SLAM; world: ground-truth raster",
+        choices=tuple(LOCALIZATION),
+        help="saved: map built first, then localization (default); world: ground-truth raster and map -> odom; "
+        "slam: live SLAM (graph only)",
     )
     p.add_argument("--map", help="an existing map YAML for --map-source saved (default: build OUT/map/maze.yaml)")
     p.add_argument("--noise", default="stress", choices=noise_profiles())
-    p.add_argument("--jobs", type=int, default=2, help="runs in parallel (each is a whole ROS graph)")
-    p.add_argument("--port", type=int, default=11411, help="first ROS master port; job k uses port + k")
-    p.add_argument("--timeout", type=float, default=4 * 3600.0, help="wall seconds per run")
+    p.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes, or whole ROS graphs)")
+    p.add_argument("--port", type=int, default=11411, help="graph: first ROS master port; job k uses port + k")
+    p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
-    p.add_argument("--record", action="store_true", help="record a bag of every run")
+    p.add_argument("--record", action="store_true", help="graph: record a bag of every run")
     p.add_argument("--plot-only", action="store_true")
     args = p.parse_args(argv)
-    out = Path(args.out).resolve()
-    args.out = str(out)
+    if args.backend == "inprocess" and args.map_source == "slam":
+        p.error("--map-source slam: only with --backend graph (in-process runs localize on a saved map)")
+    if args.seeds < 1 or args.episodes < 1 or args.jobs < 1 or args.eval_episodes < 0:
+        p.error("--seeds, --episodes and --jobs: expected >= 1, --eval-episodes >= 0")
+    try:
+        if not isinstance(yaml.safe_load(args.overrides) or {}, dict):
+            raise yaml.YAMLError("not a mapping")
+    except yaml.YAMLError as exc:
+        p.error(f"--overrides: expected a YAML mapping, got {args.overrides!r} ({exc})")
+    return args
+
+
+def run_all(args: argparse.Namespace, out: Path) -> Path | None:
+    map_yaml = None
+    if args.map_source == "saved":
+        map_yaml = (
+            Path(args.map).resolve()
+            if args.map
+            else build_map_inprocess(out, args.noise)
+            if args.backend == "inprocess"
+            else build_map_graph(out, args.noise, args.port, 0, 600.0)
+        )
+        print(f"fig6: map {map_yaml}", flush=True)
     runs = [(arm, s) for s in range(args.seeds) for arm in args.arms]
-    if not args.plot_only:
-        map_yaml = None
-        if args.map_source == "saved":
-            try:
-                map_yaml = Path(args.map).resolve() if args.map else build_map(out, args.port, 0, 600.0)
-            except RuntimeError as exc:
-                print(f"fig6: {exc}", file=sys.stderr)
-                return 2
-            print(f"fig6: map {map_yaml}", flush=True)
-        todo = [(arm, s) for arm, s in runs if episodes_done(out / f"{arm}_s{s}") < args.episodes]
+    todo = [(arm, s) for arm, s in runs if episodes_done(run_dir(out, arm, s)) < args.episodes]
+    futures: list[Future[str]] = []
+    if args.backend == "graph":
         ports = iter(range(args.port, args.port + len(todo) + 1))
-        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            futures = [pool.submit(run_arm, args, arm, s, map_yaml, next(ports)) for arm, s in todo]
+        with ThreadPoolExecutor(max_workers=args.jobs) as threads:
+            futures = [threads.submit(run_graph, args, arm, s, map_yaml, next(ports)) for arm, s in todo]
             for f in as_completed(futures):
                 print(f.result(), flush=True)
-    by_arm: dict[str, list[dict[str, np.ndarray]]] = {}
-    resets: dict[str, list[dict]] = {}
-    for arm, s in runs:
-        run = out / f"{arm}_s{s}"
-        if episodes_done(run) < args.episodes:
-            print(f"fig6: {run} has {episodes_done(run)} of {args.episodes} episodes; left out", file=sys.stderr)
-            continue
-        label = ARMS[arm][0]
-        by_arm.setdefault(label, []).append(read_metrics(run / "metrics.csv"))
-        if (run / "resets.json").exists():
-            resets.setdefault(label, []).append(json.loads((run / "resets.json").read_text()))
-    if not by_arm:
+    else:
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            futures = [
+                pool.submit(run_inprocess, inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s))
+                for arm, s in todo
+            ]
+            for f in as_completed(futures):
+                print(f.result(), flush=True)
+    return map_yaml
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    out = Path(args.out).resolve()
+    args.out = str(out)
+    map_yaml = None
+    if not args.plot_only:
+        try:
+            map_yaml = run_all(args, out)
+        except RuntimeError as exc:
+            print(f"fig6: {exc}", file=sys.stderr)
+            return 2
+    protocol = {
+        "world": "maze_physical",
+        "noise": args.noise,
+        "episodes": args.episodes,
+        "seeds": args.seeds,
+        "backend": args.backend,
+        "method": args.method,
+        "takeover_distance": {arm: arm_takeover(arm) for arm in args.arms},
+        "localization": LOCALIZATION[args.map_source],
+        "map": None if map_yaml is None else str(map_yaml),
+        "reset": "drive home (DWA), teleport when it fails",
+        "eval_episodes": args.eval_episodes,
+        "code_version": code_version(),
+    }
+    summary, curves = summarize(out, protocol, args.episodes)
+    if not summary["arms"]:
         print(f"fig6: no finished runs under {out}", file=sys.stderr)
         return 2
-    png = plot_fig6(by_arm, out / "fig6.png")
-    text = table(by_arm, resets)
+    path = write_summary(summary, out / "fig6_summary.json")
+    png = plot_fig6(curves, out / "fig6.png")
+    text = table(summary)
     (out / "fig6_table.md").write_text(text + "\n")
+    print(path)
     print(png)
     print(text)
+    print(json.dumps({k: {m: v for m, v in a.items() if m != "per_seed"} for k, a in summary["arms"].items()}))
     return 0
 
 

@@ -1,0 +1,319 @@
+"""`AssistEnv`: the training loop's Env with the DWA arbiter in the loop, in-process: the tb_stage_sim core, a pose
+source and tb_dwa_core (through its bindings), stepped exactly as the lockstep graph of assist.launch steps them
+(stage_sim + map + dwa_arbiter + dql_agent with reset:=drive), so both give the same per-episode numbers.
+
+Per step, as dwa_arbiter's command callback: the takeover rule sees the scan the DQN's action answered (the one before
+the step), the controller gets the pose at that scan (odometry through its quaternion, composed with the latest
+map -> odom), the velocity of the same odometry and that scan's stamp as time, and steers for the goal (in the map
+frame) or, before the first goal, a point 1 m ahead. Per reset, as the drive_home action and the agent's
+DriveHomeReset: one stop step, then one judged command per scan until judge_drive_home ends it, one more stop; on
+success one still step through the arbiter, otherwise the simulator's reset (a teleport) is the fallback."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+import yaml
+
+import tb_dwa_assist as dwa
+from tb_bringup.sim_env import yaw_through_quaternion
+from tb_common.paths import share
+from tb_common.se2 import Pose, compose
+from tb_dql_agent.actions import command
+from tb_dql_agent.env import StepResult
+from tb_slam.config import SlamConfig
+from tb_slam.gmapping import GridSlam
+from tb_slam.grid import cells_from_grid
+from tb_slam.mapio import SavedMap
+from tb_stage_sim.config import SimConfig
+from tb_stage_sim.raster import rasterize
+from tb_stage_sim.simulator import Simulator
+from tb_stage_sim.world import World
+
+
+def arbiter_params(takeover_distance: float | None = None, overrides: dict | None = None) -> dwa.ArbiterParams:
+    """config/dwa.yaml (what arbiter.launch loads), with the launch's takeover_distance and any overrides over it."""
+    data = yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text()) or {}
+    data.update(overrides or {})
+    if takeover_distance is not None:
+        data["takeover_distance"] = float(takeover_distance)
+    return dwa.ArbiterParams.from_dict(data)
+
+
+def ros_seconds(time_ns: int) -> float:
+    """ros::Time::toSec() of a stamp in integer nanoseconds (seconds and nanoseconds converted separately)."""
+    sec, nsec = divmod(time_ns, 1_000_000_000)
+    return float(sec) + 1e-9 * float(nsec)
+
+
+def wrap(a: float) -> float:
+    """tb_dwa_assist::wrapAngle, operation for operation."""
+    a = math.fmod(a + math.pi, 2.0 * math.pi)
+    if a < 0:
+        a += 2.0 * math.pi
+    return a - math.pi
+
+
+def arbiter_compose(map_to_odom: Pose, odom: Pose) -> Pose:
+    """dwa_arbiter's robotPose: both yaws through their tf quaternions, composed as the node does."""
+    cx, cy, cyaw = map_to_odom[0], map_to_odom[1], yaw_through_quaternion(map_to_odom[2])
+    bx, by, byaw = odom[0], odom[1], yaw_through_quaternion(odom[2])
+    c, s = math.cos(cyaw), math.sin(cyaw)
+    return cx + c * bx - s * by, cy + s * bx + c * by, wrap(cyaw + byaw)
+
+
+class PoseSource(Protocol):
+    """Where map -> odom comes from; the agent reads its pose in `agent_frame` (odom: /odom; map: /odom corrected)."""
+
+    agent_frame: str
+    map_to_odom: Pose
+
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None: ...
+
+    def state_dict(self) -> dict: ...
+
+    def load_state_dict(self, state: dict) -> None: ...
+
+
+class GroundTruthPose:
+    """world_map_server's static map -> odom at the spawn pose (publish_map_to_odom): with odometry that does not
+    drift (noise none, gazebo) the map frame is the world frame. The agent reads /odom (assist.launch's
+    map_source:=world)."""
+
+    agent_frame = "odom"
+
+    def __init__(self, world: World):
+        self.map_to_odom: Pose = tuple(world.spawn)  # type: ignore[assignment]
+
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None:
+        pass
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        pass
+
+
+class LocalizedPose:
+    """tb_slam's filter localizing on a saved map from the spawn pose (slam_node mode:=localization), fed every scan
+    with the odometry of its instant; map -> odom changes at its updates. The agent reads /odom corrected by it
+    (map_source:=saved, pose_frame:=map)."""
+
+    agent_frame = "map"
+
+    def __init__(self, saved: SavedMap, config: SlamConfig, sim_config: SimConfig, spawn: Pose, seed: int = 0):
+        lidar = sim_config.lidar
+        self.layout = (lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+        self.slam = GridSlam(
+            config,
+            sensor=(lidar.mount_x, lidar.mount_y, 0.0),
+            seed=seed,
+            static_map=(cells_from_grid(saved.grid), saved.spec),
+            initial_pose=spawn,
+            keep_trajectory=False,
+        )
+        self.map_to_odom: Pose = tuple(spawn)  # type: ignore[assignment]  # initial_pose held until the first update
+
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None:
+        if self.slam.process(odom, time, self.slam.beams(ranges, *self.layout)):
+            self.map_to_odom = tuple(float(v) for v in self.slam.map_to_odom())  # type: ignore[assignment]
+
+    def state_dict(self) -> dict:
+        return {"rng": self.slam.rng.bit_generator.state}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.slam.rng.bit_generator.state = state["rng"]
+
+
+@dataclass
+class ResetRecord:
+    """What the reset before an episode and the episode's own steps did (one per Env.reset)."""
+
+    contacts: int = 0  # simulator contacts during the episode's steps
+    drive_home_contacts: int = 0  # and during the drive home before it
+    drive_home_attempts: int = 0
+    drive_home_failures: int = 0
+    drive_home_steps: int = 0
+    teleports: int = 0  # the simulator's reset after a failed drive home
+    failures: list[dict] = field(default_factory=list)  # each failed drive: start pose, outcome, controller mode
+
+
+@dataclass(frozen=True)
+class DriveHome:
+    target: tuple[float, float] = (0.0, 0.0)  # the agent's ~home, map frame
+    teleport_fallback: bool = True  # the simulator's reset service when the drive fails (reset_service set)
+
+
+class AssistEnv:
+    def __init__(
+        self,
+        world: World,
+        sim_config: SimConfig,
+        params: dwa.ArbiterParams,
+        pose_source: PoseSource | None = None,
+        map_grid: tuple[np.ndarray, float, tuple[float, float]] | None = None,
+        seed: int = 0,
+        home: DriveHome | None = None,
+    ):
+        """map_grid: (OccupancyGrid cells row = y, resolution, origin) for the DWA; default the world's raster
+        (world_map_server)."""
+        self.sim = Simulator(world, sim_config, seed=seed, start_time_ns=round(sim_config.control_period * 1e9))
+        self.lidar = sim_config.lidar
+        self.params, self.home = params, home or DriveHome()
+        self.poses = pose_source or GroundTruthPose(world)
+        self.takeover = dwa.Takeover(params.takeover_distance)
+        self.assist = dwa.AssistController(params)
+        if map_grid is None:
+            cells, origin = rasterize(world, 0.05)
+            map_grid = (cells, 0.05, origin)
+        cells, resolution, origin = map_grid
+        self.assist.set_map(
+            np.asarray(cells, dtype=np.int8), resolution, tuple(origin), params.occupied_threshold, params.unknown_cells
+        )
+        self.beam_angles = self.sim.lidar.angles
+        self.goal: tuple[float, float] | None = None  # in the map frame, as the arbiter holds it
+        self.records: list[ResetRecord] = []
+        self.dwa_steps = 0
+        self.sim_steps = 0  # simulator steps, drives home included
+        self.ranges = self._observe()  # the node publishes a first observation at start-up
+
+    # --- what the agent and the arbiter see -------------------------------------------------------------------
+    def _observe(self) -> np.ndarray:
+        self.ranges = self.sim.scan()
+        p = self.sim.odom_pose
+        self.poses.observe(self.ranges, (p.x, p.y, p.yaw), self.sim.time)
+        return self.ranges
+
+    def _agent_pose(self) -> Pose:
+        p = self.sim.odom_pose
+        odom = (p.x, p.y, yaw_through_quaternion(p.yaw))
+        if self.poses.agent_frame == "odom":
+            return odom
+        m = self.poses.map_to_odom
+        return compose((m[0], m[1], yaw_through_quaternion(m[2])), odom)
+
+    def _arbiter_pose(self) -> Pose:
+        p = self.sim.odom_pose
+        return arbiter_compose(self.poses.map_to_odom, (p.x, p.y, p.yaw))
+
+    def _command(self, target: tuple[float, float], has_goal: bool, rotate_first: bool) -> dict:
+        lidar = self.lidar
+        return self.assist.command(
+            self._arbiter_pose(),
+            self.sim.velocity,
+            self.ranges,
+            lidar.angle_min,
+            lidar.angle_increment,
+            lidar.range_min,
+            lidar.range_max,
+            now=ros_seconds(self.sim.time_ns),
+            target=target,
+            has_goal=has_goal,
+            rotate_first=rotate_first,
+        )
+
+    def _drive(self, v: float, w: float) -> bool:
+        """One simulator step and the observation after it; True on contact."""
+        collided = self.sim.step(v, w).collided
+        self.sim_steps += 1
+        self._observe()
+        return collided
+
+    def _arbitrate(self, dqn: tuple[float, float]) -> tuple[float, float] | None:
+        """dwa_arbiter's decision on the current scan: the DWA's command, or None when the DQN's goes through."""
+        closest = dwa.closest_return(self.ranges, self.lidar.range_min, self.lidar.range_max)
+        in_charge, new_takeover = self.takeover.update(closest)
+        if not in_charge:
+            return None
+        if new_takeover:
+            self.assist.restart_progress()
+        if self.goal is not None:
+            c = self._command(self.goal, True, False)
+        else:
+            x, y, yaw = self._arbiter_pose()
+            c = self._command((x + math.cos(yaw), y + math.sin(yaw)), False, False)
+        self.dwa_steps += 1
+        return c["v"], c["w"]
+
+    # --- Env --------------------------------------------------------------------------------------------------
+    def step(self, action: int) -> StepResult:
+        dqn = command(action)
+        executed = self._arbitrate(dqn)
+        collided = self._drive(*(executed or dqn))
+        if collided and self.records:
+            self.records[-1].contacts += 1
+        if executed is None:
+            return StepResult(self.ranges, self._agent_pose(), collided)
+        return StepResult(self.ranges, self._agent_pose(), collided, True, executed)
+
+    def reset(self) -> tuple[np.ndarray, Pose]:
+        record = ResetRecord()
+        self.records.append(record)
+        record.drive_home_attempts += 1
+        outcome, mode, start, steps, contacts = self._drive_home()
+        record.drive_home_steps += steps
+        record.drive_home_contacts += contacts
+        if outcome == "reached":
+            # The agent's still step goes through the arbiter like any command: near a wall the DWA takes it.
+            executed = self._arbitrate((0.0, 0.0))
+            record.drive_home_contacts += int(self._drive(*(executed or (0.0, 0.0))))
+        else:
+            record.drive_home_failures += 1
+            record.failures.append({"start": list(start), "outcome": outcome, "mode": mode})
+            if self.home.teleport_fallback:
+                record.teleports += 1
+                self.sim.reset()
+                self.sim.time_ns += self.sim.period_ns  # the node's reset service moves time on one period
+                self._observe()
+        return self.ranges, self._agent_pose()
+
+    def _drive_home(self) -> tuple[str, str, Pose, int, int]:
+        """The drive_home action: (outcome, the controller's last mode, start pose, steps, contacts)."""
+        start_ns = self.sim.time_ns  # the goal arrives at the clock of the episode's last scan
+        start = self._arbiter_pose()
+        target = self.home.target
+        p = self.params
+        self.assist.reset()
+        contacts = int(self._drive(0.0, 0.0))  # a stop, so the drive decides on a scan taken after the goal arrived
+        steps, mode = 1, "plan"
+        while True:
+            x, y, _ = self._arbiter_pose()
+            remaining = math.hypot(target[0] - x, target[1] - y)
+            elapsed = ros_seconds(self.sim.time_ns - start_ns)
+            outcome = dwa.judge_drive_home(
+                fresh=True,
+                remaining=remaining,
+                elapsed=elapsed,
+                tolerance=p.home_tolerance,
+                timeout=p.home_timeout,
+                no_sensor_abort=p.no_sensor_abort,
+                wall_limit=max(30.0, p.home_timeout * 5),
+            )
+            if not outcome and self.assist.has_map and not self.assist.reachable((x, y), target):
+                outcome = "no_path"
+            if outcome:
+                contacts += self._drive(0.0, 0.0)  # the action stops the robot as it ends
+                return outcome, mode, start, steps + 1, contacts
+            c = self._command(target, True, True)
+            mode = c["mode"]
+            contacts += self._drive(c["v"], c["w"])
+            steps += 1
+
+    def set_goal(self, goal: tuple[float, float]) -> None:
+        if self.poses.agent_frame == "odom":
+            m = self.poses.map_to_odom
+            goal = goal if m == (0.0, 0.0, 0.0) else compose(m, (goal[0], goal[1], 0.0))[:2]  # tf's identity is exact
+        self.goal = (float(goal[0]), float(goal[1]))
+        self.assist.reset_path()  # the node replans on every /goal
+
+    def state_dict(self) -> dict:
+        return {"rng": self.sim.rng.bit_generator.state, "time_ns": self.sim.time_ns, "pose": self.poses.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.sim.rng.bit_generator.state = state["rng"]
+        self.sim.time_ns = int(state["time_ns"])
+        self.poses.load_state_dict(state.get("pose", {}))

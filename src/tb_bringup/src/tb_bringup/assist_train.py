@@ -1,0 +1,155 @@
+"""One Fig. 6 run in-process: training behind the DWA arbiter (AssistEnv) with drive-home resets, then a greedy
+evaluation of the final checkpoint with the arbiter off; everything a run directory of the graph holds, plus the
+per-episode arbiter and reset counts (assist.csv) and every failed drive home (drive_home_failures.json)."""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from tb_bringup.assist_env import AssistEnv, DriveHome, GroundTruthPose, LocalizedPose, PoseSource, arbiter_params
+from tb_dql_agent.checkpoint import load_checkpoint
+from tb_dql_agent.config import TrainConfig, default_config_path, load_config
+from tb_dql_agent.goals import WorldGoalSampler
+from tb_dql_agent.metrics import write_metrics_csv
+from tb_dql_agent.trainer import Trainer, train
+from tb_slam.config import SlamConfig, slam_config
+from tb_slam.mapio import load_map
+from tb_stage_sim.config import SimConfig, noise_profile
+from tb_stage_sim.world import World, load_world
+
+LOCALIZATION = ("ground_truth", "saved_map")
+RECORD_FIELDS = [
+    "episode",
+    "contacts",
+    "drive_home_contacts",
+    "drive_home_attempts",
+    "drive_home_failures",
+    "drive_home_steps",
+    "teleports",
+]
+
+
+@dataclass(frozen=True)
+class AssistRun:
+    """One arm and seed of the experiment."""
+
+    seed: int
+    episodes: int = 77
+    takeover_distance: float = 0.17  # 0: the DQL-alone arm (same drive home)
+    noise: str = "gazebo"
+    world: str = "maze_physical"
+    method: str = "dynamic"
+    localization: str = "ground_truth"  # or saved_map (needs map_yaml)
+    map_yaml: str = ""
+    eval_episodes: int = 20
+    overrides: dict | None = None  # merged over the training config (the graph's overrides:=)
+
+
+def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
+    """tb_dql_agent's train.yaml with what agent.launch sets from assist.launch's arguments."""
+    over: dict = {k: dict(v) for k, v in (run.overrides or {}).items()}
+    over.setdefault("run", {}).update({"seed": run.seed, "episodes": episodes or run.episodes, "world": run.world})
+    over.setdefault("exploration", {})["method"] = run.method
+    return load_config(default_config_path(), over)
+
+
+def slam_localization_config() -> SlamConfig:
+    """tb_slam's config/slam.yaml, as localization.launch loads it."""
+    import yaml
+
+    from tb_common.paths import share
+
+    path = share("tb_slam", "config", "slam.yaml")
+    return slam_config(yaml.safe_load(path.read_text()), str(path))
+
+
+def make_env(run: AssistRun, world: World, sim_config: SimConfig, takeover_distance: float) -> AssistEnv:
+    if run.localization not in LOCALIZATION:
+        raise ValueError(f"localization: expected one of {LOCALIZATION}, got {run.localization!r}")
+    params = arbiter_params(takeover_distance)
+    poses: PoseSource
+    map_grid = None
+    if run.localization == "saved_map":
+        if not run.map_yaml:
+            raise ValueError("localization 'saved_map': map_yaml is empty (expected a map YAML from map_saver)")
+        saved = load_map(run.map_yaml)
+        spec = saved.spec
+        spawn = (world.spawn[0], world.spawn[1], world.spawn[2])
+        poses = LocalizedPose(saved, slam_localization_config(), sim_config, spawn, seed=run.seed)
+        map_grid = (saved.grid, spec.resolution, (spec.origin_x, spec.origin_y))
+    else:
+        poses = GroundTruthPose(world)
+    return AssistEnv(world, sim_config, params, poses, map_grid, seed=run.seed, home=DriveHome())
+
+
+def build(run: AssistRun, episodes: int | None = None, learn: bool = True, takeover: float | None = None) -> Trainer:
+    """The run's trainer on an AssistEnv; `takeover` replaces the run's takeover distance (0: arbiter off)."""
+    return trainer_for(train_config(run, episodes), run, learn, takeover)
+
+
+def trainer_for(config: TrainConfig, run: AssistRun, learn: bool = True, takeover: float | None = None) -> Trainer:
+    """A trainer with this training config (e.g. the one a graph's agent ran with) on the run's AssistEnv."""
+    sim_config = noise_profile(run.noise)
+    world = load_world(config.run.world, sim_config.robot_radius)
+    env = make_env(run, world, sim_config, run.takeover_distance if takeover is None else takeover)
+    task = config.task
+    sampler = WorldGoalSampler(world, task.goal_min_separation, task.goal_min_robot_distance)
+    return Trainer(config, env, sampler, learn=learn)
+
+
+def write_records(env: AssistEnv, out: Path) -> None:
+    with open(out / "assist.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=RECORD_FIELDS)
+        writer.writeheader()
+        for i, r in enumerate(env.records, start=1):
+            writer.writerow({"episode": i, **{k: getattr(r, k) for k in RECORD_FIELDS[1:]}})
+    failures = [{"episode": i, **f} for i, r in enumerate(env.records, start=1) for f in r.failures]
+    (out / "drive_home_failures.json").write_text(json.dumps(failures, indent=1) + "\n")
+    attempts = sum(r.drive_home_attempts for r in env.records)
+    failed = sum(r.drive_home_failures for r in env.records)
+    # the agent node's record of the same (resets.json), so both backends' runs read alike
+    report = {"drive_home": attempts, "failed": failed, "fallback": env.home.teleport_fallback}
+    (out / "resets.json").write_text(json.dumps(report) + "\n")
+
+
+def run_one(run: AssistRun, out: Path) -> dict:
+    """Train, then evaluate greedily; returns the run's wall times and step counts."""
+    import time
+
+    import numba
+
+    # One run is one process on one core: `--jobs` runs side by side would otherwise oversubscribe the cores with
+    # the filter's parallel kernels (10x slower updates on 2 cores).
+    numba.set_num_threads(1)
+    out.mkdir(parents=True, exist_ok=True)
+    trainer = build(run)
+    started = time.monotonic()
+    metrics = train(trainer, out)
+    train_wall = time.monotonic() - started
+    env = trainer.env
+    assert isinstance(env, AssistEnv)
+    write_records(env, out)
+    evaluated = 0
+    eval_wall = 0.0
+    if run.eval_episodes > 0:
+        started = time.monotonic()
+        greedy = build(run, episodes=run.eval_episodes, learn=False, takeover=0.0)
+        greedy.load_state_dict(load_checkpoint(out / "checkpoint.pt"), str(out / "checkpoint.pt"), resume=False)
+        for _ in range(run.eval_episodes):
+            greedy.run_episode(epsilon=0.0)
+        write_metrics_csv(greedy.metrics, out / "eval.csv")
+        assert isinstance(greedy.env, AssistEnv)
+        evaluated = greedy.env.sim_steps
+        eval_wall = time.monotonic() - started
+    info = {
+        "train_wall": train_wall,
+        "eval_wall": eval_wall,
+        "train_steps": sum(m.steps for m in metrics),
+        "sim_steps": env.sim_steps,
+        "eval_sim_steps": evaluated,
+    }
+    (out / "run.json").write_text(json.dumps({"run": asdict(run), **info}, indent=1) + "\n")
+    return info

@@ -1,0 +1,118 @@
+"""Training behind the DWA arbiter in-process (AssistEnv): deterministic, drives home between episodes, and the
+Fig. 6 runner's summary of it."""
+
+import json
+import math
+from dataclasses import asdict
+
+import numpy as np
+import pytest
+
+from tb_bringup.assist_env import AssistEnv, LocalizedPose, arbiter_params
+from tb_bringup.assist_train import AssistRun, build, make_env
+from tb_bringup.fig6 import main as fig6_main
+from tb_slam.grid import GridSpec
+from tb_slam.mapio import SavedMap
+from tb_stage_sim.config import noise_profile
+from tb_stage_sim.raster import rasterize
+
+SHORT = {"task": {"max_steps": 60}, "learner": {"replay_capacity": 5000}}
+
+
+def assisted_run(takeover: float = 0.17) -> tuple[list[dict], list[dict]]:
+    trainer = build(AssistRun(seed=0, episodes=3, takeover_distance=takeover, overrides=SHORT))
+    for _ in range(3):
+        trainer.run_episode()
+    env = trainer.env
+    assert isinstance(env, AssistEnv)
+    return [asdict(m) for m in trainer.metrics], [asdict(r) for r in env.records]
+
+
+@pytest.fixture(scope="module")
+def assisted():
+    return assisted_run()
+
+
+def test_same_seed_same_metrics_takeovers_and_drives_home(assisted):
+    metrics, records = assisted
+    again_metrics, again_records = assisted_run()
+    # bit for bit: floats compared as they are, NaN (no update yet) as NaN
+    assert json.dumps(metrics) == json.dumps(again_metrics)
+    assert records == again_records
+    assert sum(m["takeovers"] for m in metrics) > 0 and sum(m["assisted_steps"] for m in metrics) > 0
+
+
+def test_every_episode_starts_with_a_drive_home_and_a_failed_one_teleports(assisted):
+    _, records = assisted
+    assert [r["drive_home_attempts"] for r in records] == [1, 1, 1]
+    assert all(r["drive_home_steps"] >= 2 for r in records)  # the stop before and the stop after
+    for r in records:
+        assert r["teleports"] == r["drive_home_failures"] == len(r["failures"])
+        for failure in r["failures"]:
+            assert failure["outcome"] in ("timeout", "no_path") and failure["mode"] in ("plan", "recovery", "rotate")
+            assert len(failure["start"]) == 3 and math.hypot(*failure["start"][:2]) > 0.1  # not already home
+
+
+def test_the_dql_alone_arm_is_never_assisted_but_driven_home():
+    metrics, records = assisted_run(takeover=0.0)
+    assert sum(m["assisted_steps"] for m in metrics) == 0 and sum(m["takeovers"] for m in metrics) == 0
+    assert sum(r["drive_home_attempts"] for r in records) == 3
+
+
+def test_localization_on_the_worlds_map_tracks_the_robot(maze):
+    grid, (ox, oy) = rasterize(maze, 0.05)
+    saved = SavedMap(grid, GridSpec(ox, oy, 0.05, grid.shape[1], grid.shape[0]), 0.0, "raster")
+    run = AssistRun(seed=1, localization="saved_map", map_yaml="unused", overrides=SHORT)
+    sim_config = noise_profile(run.noise)
+    from tb_bringup.assist_train import slam_localization_config
+
+    poses = LocalizedPose(saved, slam_localization_config(), sim_config, tuple(maze.spawn), seed=1)
+    env = AssistEnv(maze, sim_config, arbiter_params(), poses, (grid, 0.05, (ox, oy)), seed=1)
+    env.reset()
+    for action in [2] * 15 + [0] * 10 + [2] * 15:
+        step = env.step(action)
+    truth = env.sim.pose
+    assert poses.slam.updates > 0
+    # gazebo odometry does not drift: the filter must keep map -> odom near the identity and the pose near truth
+    assert math.hypot(*poses.map_to_odom[:2]) < 0.05
+    assert math.hypot(step.pose[0] - truth.x, step.pose[1] - truth.y) < 0.05
+
+
+def test_bad_localization_and_missing_map_are_named(maze):
+    sim_config = noise_profile("none")
+    with pytest.raises(ValueError, match="localization: expected one of .* got 'gps'"):
+        make_env(AssistRun(seed=0, localization="gps"), maze, sim_config, 0.17)
+    with pytest.raises(ValueError, match="map_yaml is empty"):
+        make_env(AssistRun(seed=0, localization="saved_map"), maze, sim_config, 0.17)
+
+
+def test_fig6_inprocess_writes_the_summary(tmp_path, capsys):
+    out = tmp_path / "fig6"
+    args = ["--backend", "inprocess", "--noise", "none", "--seeds", "2", "--episodes", "2", "--eval-episodes", "1"]
+    args += ["--map-source", "world", "--jobs", "2", "--out", str(out)]
+    args += ["--overrides", "{task: {max_steps: 25}, learner: {replay_capacity: 5000}}"]
+    assert fig6_main(args) == 0
+    summary = json.loads((out / "fig6_summary.json").read_text())
+    protocol = summary["protocol"]
+    assert (protocol["backend"], protocol["noise"], protocol["localization"]) == ("inprocess", "none", "ground_truth")
+    assert protocol["takeover_distance"] == {"dql_dwa": 0.17, "dql": 0.0}
+    for arm in ("dql_dwa", "dql"):
+        a = summary["arms"][arm]
+        assert a["seeds"] == 2 and a["episodes"] == 2
+        assert a["goals_ci95"][0] <= a["goals_mean"] <= a["goals_ci95"][1]
+        assert a["drive_home_attempts"] == 4 and a["teleports"] == a["drive_home_failures"]
+        assert 0.0 <= a["collision_episode_fraction"] <= 1.0 and a["greedy_collision_fraction"] is not None
+        for seed in (0, 1):
+            assert (out / arm / f"seed_{seed}" / "metrics.csv").exists()
+    assert summary["arms"]["dql"]["dwa_steps_per_episode"] == 0.0
+    seeds = summary["arms"]["dql_dwa"]["per_seed"]
+    assert [s["seed"] for s in seeds] == [0, 1]
+    expected = np.mean([s["goals"] for s in seeds])
+    assert summary["arms"]["dql_dwa"]["goals_mean"] == pytest.approx(expected)
+    assert (out / "fig6.png").exists() and "DQL + DWA" in capsys.readouterr().out
+
+
+def test_fig6_refuses_live_slam_in_process(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        fig6_main(["--backend", "inprocess", "--map-source", "slam", "--out", str(tmp_path)])
+    assert exc.value.code == 2 and "--map-source slam: only with --backend graph" in capsys.readouterr().err
