@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The Fig. 6 protocol in-process: 1 seed x both arms x N episodes (train, then the greedy evaluation), each arm a
-process as `fig6 --jobs 2` runs them; simulator steps/s (drives home included) and wall time, and the estimate for
-S seeds with --jobs 2."""
+process as `fig6 --jobs 2` runs them; simulator steps/s (drives home included), wall times, and the estimate for S
+seeds with --jobs 2."""
 
 from __future__ import annotations
 
@@ -55,8 +55,10 @@ def main() -> None:
         )
     sim_steps = sum(i["sim_steps"] for i in info.values())
     train_wall = sum(i["train_wall"] for i in info.values())
-    # both arms ran side by side: S seeds with --jobs 2 take about S times this pair's wall time
-    estimate = map_wall + args.estimate_seeds * wall
+    # --jobs 2 keeps both cores busy with the next run as soon as one ends: S seeds take about S times this seed's
+    # run time (both arms, training and evaluation) over 2
+    run_wall = sum(i["train_wall"] + i["eval_wall"] for i in info.values())
+    estimate = map_wall + args.estimate_seeds * run_wall / 2
     print(
         f"episodes={args.episodes} noise={args.noise} map_source={args.map_source} map_wall_s={map_wall:.0f} "
         f"pair_wall_s={wall:.0f} sim_steps_per_s={sim_steps / train_wall:.0f} "
