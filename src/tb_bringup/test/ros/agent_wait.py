@@ -1,8 +1,10 @@
-"""Shared by the agent rostests: wait for the agent node to finish its episodes."""
+"""Shared by the agent rostests: wait for the agent node to finish its episodes, compare its metrics.csv rows."""
 
 from __future__ import annotations
 
+import math
 import threading
+import unittest
 from pathlib import Path
 
 import rospy
@@ -24,3 +26,16 @@ def wait_for_episodes(out: Path, episodes: int, timeout: float = 200.0) -> list[
         return []
     finally:
         sub.unregister()
+
+
+def assert_same_rows(test: unittest.TestCase, rows: list[dict[str, str]], metrics: list) -> None:
+    """The graph's metrics.csv rows equal the in-process EpisodeMetrics, field by field, floats exactly."""
+    for ros, local in zip(rows, metrics, strict=True):
+        for key, value in vars(local).items():
+            got, where = ros[key], f"episode {local.episode}: {key}"
+            if isinstance(value, float) and math.isnan(value):
+                test.assertEqual(got, "nan", where)
+            elif isinstance(value, float):
+                test.assertEqual(float(got), value, where)
+            else:
+                test.assertEqual(got, str(value), where)

@@ -4,14 +4,13 @@ episode by episode, takeovers and drives home included."""
 
 import csv
 import json
-import math
 import threading
 import unittest
 from pathlib import Path
 
 import rospy
 import rostest
-from agent_wait import wait_for_episodes
+from agent_wait import assert_same_rows, wait_for_episodes
 
 from tb_bringup.assist_train import AssistRun, trainer_for
 from tb_dql_agent.config import load_config
@@ -41,17 +40,7 @@ class TestAssistMatchesInProcess(unittest.TestCase):
         trainer = trainer_for(config, run)
         for _ in range(EPISODES):
             trainer.run_episode()
-        for ros, local in zip(ros_rows, trainer.metrics, strict=True):
-            for key, value in vars(local).items():
-                got = ros[key]
-                if isinstance(value, bool):
-                    self.assertEqual(got, str(value), f"episode {local.episode}: {key}")
-                elif isinstance(value, float) and math.isnan(value):
-                    self.assertEqual(got, "nan", f"episode {local.episode}: {key}")
-                elif isinstance(value, float):
-                    self.assertEqual(float(got), value, f"episode {local.episode}: {key}")
-                else:
-                    self.assertEqual(got, str(value), f"episode {local.episode}: {key}")
+        assert_same_rows(self, ros_rows, trainer.metrics)
         # the arbiter drove: takeovers happened, on both paths alike
         self.assertGreater(sum(m.takeovers for m in trainer.metrics), 0)
         self.assertGreater(sum(m.assisted_steps for m in trainer.metrics), 0)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import rospy
 import rostest
-from agent_wait import wait_for_episodes
+from agent_wait import assert_same_rows, wait_for_episodes
 
 from tb_bringup.train import build
 from tb_dql_agent.config import load_config
@@ -36,18 +36,7 @@ class TestRosMatchesInProcess(unittest.TestCase):
         trainer = build(config, sim_config)
         for _ in range(EPISODES):
             trainer.run_episode()
-        for ros, local in zip(ros_rows, trainer.metrics, strict=True):
-            for key, value in vars(local).items():
-                got = ros[key]
-                if isinstance(value, bool):
-                    self.assertEqual(got, str(value), key)
-                elif isinstance(value, float):
-                    if math.isnan(value):
-                        self.assertEqual(got, "nan", key)
-                    else:
-                        self.assertEqual(float(got), value, f"episode {local.episode}: {key}")
-                else:
-                    self.assertEqual(got, str(value), f"episode {local.episode}: {key}")
+        assert_same_rows(self, ros_rows, trainer.metrics)
         self.assertEqual(last[-1].total_goals, trainer.metrics[-1].total_goals)
         self.assertGreater(sum(m.steps for m in trainer.metrics), 4 * 10)
         self.assertFalse(math.isnan(trainer.metrics[-1].loss), "the agent learned nothing")
