@@ -165,7 +165,7 @@ class AssistEnv:
         self.lidar = sim_config.lidar
         self.params, self.home = params, home or DriveHome()
         self.poses = pose_source or GroundTruthPose(world)
-        self.takeover = dwa.Takeover(params.takeover_distance)
+        self.takeover = dwa.Takeover.from_params(params)  # the hand-back rule from dwa.yaml too, as the node
         self.assist = dwa.AssistController(params)
         if map_grid is None:
             cells, origin = rasterize(world, 0.05)
