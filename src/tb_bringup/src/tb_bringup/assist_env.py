@@ -21,7 +21,7 @@ import yaml
 import tb_dwa_assist as dwa
 from tb_bringup.sim_env import yaw_through_quaternion
 from tb_common.paths import share
-from tb_common.se2 import Pose, compose
+from tb_common.se2 import Pose, compose, inverse
 from tb_dql_agent.actions import command
 from tb_dql_agent.env import StepResult
 from tb_slam.config import SlamConfig
@@ -71,7 +71,7 @@ class PoseSource(Protocol):
     agent_frame: str
     map_to_odom: Pose
 
-    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None: ...
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float, truth: Pose) -> None: ...
 
     def state_dict(self) -> dict: ...
 
@@ -88,7 +88,7 @@ class GroundTruthPose:
     def __init__(self, world: World):
         self.map_to_odom: Pose = tuple(world.spawn)  # type: ignore[assignment]
 
-    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None:
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float, truth: Pose) -> None:
         pass
 
     def state_dict(self) -> dict:
@@ -118,7 +118,7 @@ class LocalizedPose:
         )
         self.map_to_odom: Pose = tuple(spawn)  # type: ignore[assignment]  # initial_pose held until the first update
 
-    def observe(self, ranges: np.ndarray, odom: Pose, time: float) -> None:
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float, truth: Pose) -> None:
         if self.slam.process(odom, time, self.slam.beams(ranges, *self.layout)):
             self.map_to_odom = tuple(float(v) for v in self.slam.map_to_odom())  # type: ignore[assignment]
 
@@ -127,6 +127,27 @@ class LocalizedPose:
 
     def load_state_dict(self, state: dict) -> None:
         self.slam.rng.bit_generator.state = state["rng"]
+
+
+class TruePose:
+    """Perfect localization (in-process only): map -> odom such that odometry composed with it is the simulator's
+    true pose at every scan. With a noise profile that drifts odometry, GroundTruthPose's static map -> odom is not
+    ground truth; this is the bound that a localizer on a perfect map could reach. The agent reads the corrected pose
+    (pose_frame:=map)."""
+
+    agent_frame = "map"
+
+    def __init__(self, world: World):
+        self.map_to_odom: Pose = tuple(world.spawn)  # type: ignore[assignment]
+
+    def observe(self, ranges: np.ndarray, odom: Pose, time: float, truth: Pose) -> None:
+        self.map_to_odom = compose(truth, inverse(odom))
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        pass
 
 
 @dataclass
@@ -184,8 +205,8 @@ class AssistEnv:
     # --- what the agent and the arbiter see -------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
         self.ranges = self.sim.scan()
-        p = self.sim.odom_pose
-        self.poses.observe(self.ranges, (p.x, p.y, p.yaw), self.sim.time)
+        p, t = self.sim.odom_pose, self.sim.pose
+        self.poses.observe(self.ranges, (p.x, p.y, p.yaw), self.sim.time, (t.x, t.y, t.yaw))
         return self.ranges
 
     def _agent_pose(self) -> Pose:

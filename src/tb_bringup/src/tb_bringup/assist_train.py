@@ -9,7 +9,15 @@ import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from tb_bringup.assist_env import AssistEnv, DriveHome, GroundTruthPose, LocalizedPose, PoseSource, arbiter_params
+from tb_bringup.assist_env import (
+    AssistEnv,
+    DriveHome,
+    GroundTruthPose,
+    LocalizedPose,
+    PoseSource,
+    TruePose,
+    arbiter_params,
+)
 from tb_dql_agent.checkpoint import load_checkpoint
 from tb_dql_agent.config import TrainConfig, default_config_path, load_config
 from tb_dql_agent.goals import WorldGoalSampler
@@ -20,7 +28,7 @@ from tb_slam.mapio import load_map
 from tb_stage_sim.config import SimConfig, noise_profile
 from tb_stage_sim.world import World, load_world
 
-LOCALIZATION = ("ground_truth", "saved_map")
+LOCALIZATION = ("ground_truth", "saved_map", "perfect")
 RECORD_FIELDS = [
     "episode",
     "contacts",
@@ -42,7 +50,7 @@ class AssistRun:
     noise: str = "gazebo"
     world: str = "maze_physical"
     method: str = "dynamic"
-    localization: str = "ground_truth"  # or saved_map (needs map_yaml)
+    localization: str = "ground_truth"  # or saved_map (needs map_yaml), or perfect (the true pose; in-process only)
     map_yaml: str = ""
     eval_episodes: int = 20
     overrides: dict | None = None  # merged over the training config (the graph's overrides:=)
@@ -80,6 +88,8 @@ def make_env(run: AssistRun, world: World, sim_config: SimConfig, takeover_dista
         spawn = (world.spawn[0], world.spawn[1], world.spawn[2])
         poses = LocalizedPose(saved, slam_localization_config(), sim_config, spawn, seed=run.seed)
         map_grid = (saved.grid, spec.resolution, (spec.origin_x, spec.origin_y))
+    elif run.localization == "perfect":
+        poses = TruePose(world)
     else:
         poses = GroundTruthPose(world)
     return AssistEnv(world, sim_config, params, poses, map_grid, seed=run.seed, home=DriveHome())

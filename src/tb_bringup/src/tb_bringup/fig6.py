@@ -37,7 +37,7 @@ from tb_dql_agent.config import METHODS
 from tb_stage_sim.config import noise_profiles
 
 PAPER = {"DQL + DWA": 28, "DQL alone": 2}  # Fig. 6: cumulative goals after 77 episodes on the robot
-LOCALIZATION = {"saved": "saved_map", "world": "ground_truth", "slam": "slam_mapping"}
+LOCALIZATION = {"saved": "saved_map", "world": "ground_truth", "truth": "perfect", "slam": "slam_mapping"}
 
 
 def takeover_distance() -> float:
@@ -219,7 +219,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         default="saved",
         choices=tuple(LOCALIZATION),
         help="saved: map built first, then localization (default); world: ground-truth raster and map -> odom; "
-        "slam: live SLAM (graph only)",
+        "truth: the world's raster and perfect localization (in-process only: odometry noise drifts the static "
+        "map -> odom of world); slam: live SLAM (graph only)",
     )
     p.add_argument("--map", help="an existing map YAML for --map-source saved (default: build OUT/map/maze.yaml)")
     p.add_argument("--noise", default="stress", choices=noise_profiles())
@@ -232,6 +233,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     args = p.parse_args(argv)
     if args.backend == "inprocess" and args.map_source == "slam":
         p.error("--map-source slam: only with --backend graph (in-process runs localize on a saved map)")
+    if args.backend == "graph" and args.map_source == "truth":
+        p.error("--map-source truth: only with --backend inprocess (the graph has no perfect localization)")
     if args.seeds < 1 or args.episodes < 1 or args.jobs < 1 or args.eval_episodes < 0:
         p.error("--seeds, --episodes and --jobs: expected >= 1, --eval-episodes >= 0")
     try:

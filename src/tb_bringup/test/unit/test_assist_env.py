@@ -116,3 +116,16 @@ def test_fig6_refuses_live_slam_in_process(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         fig6_main(["--backend", "inprocess", "--map-source", "slam", "--out", str(tmp_path)])
     assert exc.value.code == 2 and "--map-source slam: only with --backend graph" in capsys.readouterr().err
+
+
+def test_perfect_localization_follows_the_true_pose_while_odometry_drifts():
+    run = AssistRun(seed=1, episodes=1, noise="lds01", localization="perfect", overrides=SHORT)
+    trainer = build(run)
+    env = trainer.env
+    assert isinstance(env, AssistEnv)
+    trainer.run_episode()
+    truth, odom = env.sim.pose, env.sim.odom_pose
+    x, y, yaw = env._arbiter_pose()
+    assert math.hypot(x - truth.x, y - truth.y) < 1e-9 and abs(math.remainder(yaw - truth.yaw, 2 * math.pi)) < 1e-6
+    # lds01's wheel slip moved odometry away from the truth: the static map -> odom would have been wrong
+    assert math.hypot(odom.x - truth.x, odom.y - truth.y) > 1e-3
