@@ -100,16 +100,7 @@ class KinematicLoop {
   double now() const { return now_; }
 
   // The scan at the current pose (hls_lfcd_lds_driver's layout; a return below range_min reads as no return).
-  ScanView scan() const {
-    ScanView v;
-    v.ranges = ranges_.data();
-    v.count = ranges_.size();
-    v.angle_min = 0.0;
-    v.angle_increment = 2 * M_PI / 360;
-    v.range_min = 0.12;
-    v.range_max = 3.5;
-    return v;
-  }
+  ScanView scan() const { return lds01View(ranges_); }
 
   // True geometry: distance from the LiDAR, and from the body disc's edge, to the closest surface.
   double lidarDistance() const { return distanceTo(world_, lidar()); }

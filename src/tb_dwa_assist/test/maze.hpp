@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "tb_dwa_assist/arbiter.hpp"
 #include "tb_dwa_assist/grid.hpp"
 
 namespace tb_dwa_assist::test {
@@ -37,6 +38,18 @@ inline Grid mazeGrid(double resolution = 0.05) {
          {-0.55, -0.55});
   for (const auto& b : mazeBoxes()) fillBox(g, b);
   return g;
+}
+
+// 360 ranges in the LDS-01's layout (hls_lfcd_lds_driver: 1° from 0 rad, 0.12–3.5 m), as a ScanView over them.
+inline ScanView lds01View(const std::vector<float>& ranges) {
+  ScanView v;
+  v.ranges = ranges.data();
+  v.count = ranges.size();
+  v.angle_min = 0.0;
+  v.angle_increment = 2 * M_PI / 360;
+  v.range_min = 0.12;
+  v.range_max = 3.5;
+  return v;
 }
 
 }  // namespace tb_dwa_assist::test

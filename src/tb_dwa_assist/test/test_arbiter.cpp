@@ -14,16 +14,7 @@ namespace {
 // A 360-beam scan of a straight wall `d` metres ahead of the LiDAR (facing +x), nothing elsewhere (range_max).
 struct WallScan {
   std::vector<float> ranges;
-  ScanView view() const {
-    ScanView v;
-    v.ranges = ranges.data();
-    v.count = ranges.size();
-    v.angle_min = 0.0;
-    v.angle_increment = 2 * M_PI / 360;
-    v.range_min = 0.12;
-    v.range_max = 3.5;
-    return v;
-  }
+  ScanView view() const { return test::lds01View(ranges); }
 };
 
 WallScan wallAhead(double d) {
