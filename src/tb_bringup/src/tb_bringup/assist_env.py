@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
-import yaml
 
 import tb_dwa_assist as dwa
 from tb_bringup.sim_env import yaw_through_quaternion
+from tb_common.config import merge, read_yaml
 from tb_common.paths import share
 from tb_common.se2 import Pose, compose, inverse
 from tb_dql_agent.actions import command
@@ -36,8 +36,7 @@ from tb_stage_sim.world import World
 
 def arbiter_params(takeover_distance: float | None = None, overrides: dict | None = None) -> dwa.ArbiterParams:
     """config/dwa.yaml (what arbiter.launch loads), with the launch's takeover_distance and any overrides over it."""
-    data = yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text()) or {}
-    data.update(overrides or {})
+    data = merge(read_yaml(share("tb_dwa_assist", "config", "dwa.yaml")) or {}, overrides)
     if takeover_distance is not None:
         data["takeover_distance"] = float(takeover_distance)
     return dwa.ArbiterParams.from_dict(data)

@@ -18,6 +18,8 @@ from tb_bringup.assist_env import (
     TruePose,
     arbiter_params,
 )
+from tb_common.config import read_yaml
+from tb_common.paths import share
 from tb_dql_agent.checkpoint import load_checkpoint
 from tb_dql_agent.config import TrainConfig, default_config_path, load_config
 from tb_dql_agent.goals import WorldGoalSampler
@@ -66,12 +68,8 @@ def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
 
 def slam_localization_config() -> SlamConfig:
     """tb_slam's config/slam.yaml, as localization.launch loads it."""
-    import yaml
-
-    from tb_common.paths import share
-
     path = share("tb_slam", "config", "slam.yaml")
-    return slam_config(yaml.safe_load(path.read_text()), str(path))
+    return slam_config(read_yaml(path), str(path))
 
 
 def make_env(run: AssistRun, world: World, sim_config: SimConfig, takeover_distance: float) -> AssistEnv:
