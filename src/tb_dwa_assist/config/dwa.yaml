@@ -17,11 +17,11 @@ c3: 1.0                    # clearance at the wall: it fades to 0 as the robot's
 c4: 0.2                    # velocity
 robot_radius: 0.105        # m: the body disc
 sensor_x: -0.032           # m: the LiDAR, forward of base_footprint
-sensor_clearance: 0.14     # m kept clear around the LiDAR on the (noisy, conservative) field: see docs/method.md
+sensor_clearance: 0.15     # m kept clear around the LiDAR on the (noisy, conservative) field: see docs/method.md
 clearance_cap: 0.3         # m: gaps above this score the same (each arc scores its mean gap ahead of the robot)
 inflation: 0.14            # m: A* keeps the robot centre this far from occupied cells
 lookahead: 0.4             # m along the A* path
-path_clearance: 0.35       # m: A* pays extra for cells closer than this to an obstacle
+path_clearance: 0.5        # m: A* pays extra for cells closer than this to an obstacle (wide of wall ends)
 local_radius: 0.8          # m: half-size of the local obstacle field (arcs reach 0.37 m + radius + cap)
 local_resolution: 0.01     # m
 occupied_threshold: 65     # OccupancyGrid value from which a cell is occupied (map_server's 0.65)
@@ -38,6 +38,8 @@ stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free sp
 recovery_turn: 1.0         # rad/s
 recovery_time: 1.0         # s of turning once stuck
 backup_speed: 0.05         # m/s reversing when already inside the clearance (0: never reverse)
+escape_gap: 0.05           # m: recovering (stuck, or no admissible arc) with less gap than this, first move out ...
+escape_speed: 0.1          # m/s ... forward or back, straight or turning, whichever ends farthest out (0: never)
 rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
 backup_margin: 0.02        # m beyond the clearance a back-up goes on to, once started

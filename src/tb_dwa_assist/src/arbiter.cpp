@@ -56,6 +56,7 @@ bool AssistController::reachable(Point from, Point to) const {
 void AssistController::restartProgress() {
   stuck_.reset();
   recovery_until_ = 0.0;
+  escape_.reset();
   backing_up_ = false;
 }
 
@@ -86,9 +87,11 @@ AssistCommand AssistController::command(const AssistInput& in) {
     out.cmd = *back;
     return out;
   }
-  if (in.now < recovery_until_) {  // keep turning toward free space for a while once stuck
+  if (in.now < recovery_until_) {  // keep moving out, or turning toward free space, for a while once stuck
     out.mode = AssistMode::kRecovery;
-    out.cmd = safeTurn(pose, field, recovery_w_);
+    // Re-choosing the way out every step swings between ways that undo each other (ahead-left, back-right).
+    const bool keep = escape_ && !deepens(pose, field, c.footprint, *escape_, c.period, c.dt);
+    out.cmd = keep ? *escape_ : safeTurn(pose, field, recovery_w_);
     return out;
   }
   if (!map_.empty() && in.has_goal) {
@@ -139,12 +142,17 @@ AssistCommand AssistController::command(const AssistInput& in) {
     const Velocity rec = recoveryCommand(ranges.data(), int(ranges.size()), in.scan.angle_min, in.scan.angle_increment,
                                          params_.recovery_turn);
     out.mode = AssistMode::kRecovery;
-    if (stuck) {
+    escape_.reset();
+    if (params_.escape_speed > 0.0 && gapAt(pose, field, c.footprint) < params_.escape_gap) {
+      const double duration = std::max(params_.recovery_time, c.period);
+      escape_ = escapeCommand(pose, field, c.footprint, params_.escape_speed, params_.recovery_turn, duration, c.dt);
+    }
+    if (stuck || escape_) {
       stuck_.reset();
       recovery_until_ = in.now + params_.recovery_time;
       recovery_w_ = rec.w;
     }
-    out.cmd = safeTurn(pose, field, rec.w);
+    out.cmd = escape_ ? *escape_ : safeTurn(pose, field, rec.w);
     return out;
   }
   out.cmd = out.plan->cmd;

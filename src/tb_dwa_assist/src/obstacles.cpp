@@ -27,10 +27,14 @@ void ObstacleField::addMap(const Grid& map, const std::vector<Point>& seen) {
       }
     }
   }
+  // The grids are axis-aligned: a window column maps to one map column, a row to one map row.
+  std::vector<int> map_x(grid_.width()), map_y(grid_.height());
+  for (int x = 0; x < grid_.width(); ++x) map_x[x] = map.toCell(grid_.toWorld({x, 0})).x;
+  for (int y = 0; y < grid_.height(); ++y) map_y[y] = map.toCell(grid_.toWorld({0, y})).y;
   for (int y = 0; y < grid_.height(); ++y) {
     for (int x = 0; x < grid_.width(); ++x) {
       const Cell local{x, y};
-      const Cell in_map = map.toCell(grid_.toWorld(local));
+      const Cell in_map{map_x[x], map_y[y]};
       const int sx = in_map.x - lo.x + 1, sy = in_map.y - lo.y + 1;
       if (sx >= 0 && sy >= 0 && sx < w && sy < h && scanned[static_cast<std::size_t>(sy) * w + sx]) continue;
       if (map.inside(in_map) && map.occupied(in_map)) {

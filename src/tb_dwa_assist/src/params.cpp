@@ -71,6 +71,8 @@ const std::map<std::string, Real>& reals() {
     non_negative("backup_speed", [](ArbiterParams& p) -> double& { return p.backup_speed; });
     positive("backup_check", [](ArbiterParams& p) -> double& { return p.backup_check; });
     non_negative("backup_margin", [](ArbiterParams& p) -> double& { return p.backup_margin; });
+    non_negative("escape_gap", [](ArbiterParams& p) -> double& { return p.escape_gap; });
+    non_negative("escape_speed", [](ArbiterParams& p) -> double& { return p.escape_speed; });
     non_negative("rotate_threshold", [](ArbiterParams& p) -> double& { return p.rotate_threshold; });
     return t;
   }();

@@ -32,6 +32,36 @@ std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& f
   return back;
 }
 
+bool deepens(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint, const Velocity& vel,
+             double duration, double dt) {
+  const double floor = gapAt(pose, field, footprint) - field.resolution();
+  for (const auto& p : simulateArc(pose, vel, duration, dt).poses) {
+    if (gapAt(p, field, footprint) < floor) return true;
+  }
+  return false;
+}
+
+std::optional<Velocity> escapeCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
+                                      double speed, double w, double duration, double dt) {
+  const double start_gap = gapAt(pose, field, footprint);
+  std::optional<Velocity> best;
+  double best_gap = start_gap + 0.01;
+  for (double v : {-speed, 0.0, speed}) {
+    for (double turn : {-w, -0.5 * w, 0.0, 0.5 * w, w}) {
+      if (v == 0.0 && turn == 0.0) continue;
+      const Velocity vel{v, turn};
+      const Trajectory traj = simulateArc(pose, vel, duration, dt);
+      if (traj.poses.empty() || deepens(pose, field, footprint, vel, duration, dt)) continue;
+      const double end_gap = gapAt(traj.poses.back(), field, footprint);
+      if (end_gap > best_gap) {
+        best_gap = end_gap;
+        best = vel;
+      }
+    }
+  }
+  return best;
+}
+
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w) {
   int best = -1;
   double best_range = -1.0;

@@ -105,9 +105,8 @@ TEST(Takeover, BadRulesAreClearErrors) {
 
 TEST(Assist, NearAWallItDrivesNoFasterThanItCanStopBeforeContact) {
   AssistController c{ArbiterParams{}};
-  // the wall 0.17 m from the LiDAR, the target beyond it: 3 cm outside the LiDAR disc's 0.14 m (0.16 m, the old
-  // case, is inside it now as the field reads it)
-  const WallScan s = wallAhead(0.17);
+  // the wall 3 cm outside the LiDAR disc (0.18 m from the LiDAR), the target beyond it
+  const WallScan s = wallAhead(ArbiterParams{}.dwa.footprint.sensor_radius + 0.03);
   const AssistCommand cmd = c.command(at({0, 0, 0}, s.view(), {2.0, 0.0}));
   ASSERT_EQ(cmd.mode, AssistMode::kPlan);
   ASSERT_TRUE(cmd.plan && cmd.plan->found);
@@ -129,16 +128,40 @@ TEST(Assist, InsideTheClearanceItBacksOut) {
 }
 
 TEST(Assist, OnceBackingOutItGoesOnToAMarginBeyondTheClearance) {
-  const ArbiterParams p;
+  ArbiterParams p;
+  p.escape_speed = 0.0;  // the back-up alone (an escape would hold its way out through the calls below)
   const double edge = p.dwa.footprint.sensor_radius + 0.016;  // just outside, as the field reads it (1.4 cells)
   AssistController c{p};
-  // Clear by a few millimetres: nothing to back out of.
-  EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(edge + 0.005).view(), {2.0, 0.0})).mode, AssistMode::kPlan);
+  // Clear by a few millimetres: nothing to back out of (no arc may be admissible there: it turns in place).
+  EXPECT_GE(c.command(at({0, 0, 0}, wallAhead(edge + 0.005).view(), {2.0, 0.0})).cmd.v, 0.0);
   // Inside: it backs out, and goes on while less than backup_margin beyond the edge.
   EXPECT_LT(c.command(at({0, 0, 0}, wallAhead(edge - 0.01).view(), {2.0, 0.0})).cmd.v, 0.0);
   EXPECT_LT(c.command(at({0, 0, 0}, wallAhead(edge + 0.005).view(), {2.0, 0.0})).cmd.v, 0.0);
   EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(edge + p.backup_margin + 0.01).view(), {2.0, 0.0})).mode,
             AssistMode::kPlan);
+}
+
+TEST(Assist, WithNoAdmissibleArcCloseToAWallItMovesOutAndHoldsThatWayOut) {
+  // Facing a wall a few millimetres outside the LiDAR disc, the target through it: no arc is admissible, and
+  // turning in place alone leaves the robot where it is. It moves out, farther from the wall, and keeps the same
+  // command for the recovery time instead of choosing again each step.
+  const ArbiterParams p;
+  AssistController c{p};
+  const double edge = p.dwa.footprint.sensor_radius + 0.016;
+  const WallScan near = wallAhead(edge + 0.005);
+  const AssistCommand first = c.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.0));
+  ASSERT_EQ(first.mode, AssistMode::kRecovery);
+  EXPECT_LT(first.cmd.v, 0.0);  // away from the wall ahead
+  const AssistCommand held = c.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.4));
+  EXPECT_EQ(held.mode, AssistMode::kRecovery);
+  EXPECT_EQ(held.cmd.v, first.cmd.v);
+  EXPECT_EQ(held.cmd.w, first.cmd.w);
+  // after the recovery time the planner decides again; without escape_speed the robot only turns toward free space
+  EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(0.6).view(), {2.0, 0.0}, p.recovery_time + 0.1)).mode, AssistMode::kPlan);
+  ArbiterParams turn_only = p;
+  turn_only.escape_speed = 0.0;
+  AssistController t{turn_only};
+  EXPECT_EQ(t.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.0)).cmd.v, 0.0);
 }
 
 TEST(Assist, WithoutAGoalItSteersAwayFromTheClosestObstacle) {

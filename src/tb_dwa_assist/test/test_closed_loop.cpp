@@ -104,8 +104,7 @@ Outcome assisted(test::World world, Pose2D start, Point target, bool has_goal, i
 }
 
 // A drive home as the node runs it: the controller with rotate_first until within home_tolerance, or the timeout.
-Outcome driveHome(Pose2D start, unsigned seed, Point* end = nullptr) {
-  const ArbiterParams params;
+Outcome driveHome(Pose2D start, unsigned seed, Point* end = nullptr, const ArbiterParams& params = {}) {
   KinematicLoop loop(test::mazeWorld(), start, kSigma, seed);
   AssistController assist(params);
   assist.setMap(test::mazeGrid());
@@ -168,6 +167,22 @@ TEST(ClosedLoop, DrivesHomeFromTheFarCorridorWithinTheTimeout) {
       EXPECT_TRUE(r.reached) << "from (" << start.x << ", " << start.y << ") ended at (" << end.x << ", " << end.y
                              << "): " << r.str();
       EXPECT_LT(std::hypot(end.x, end.y), 0.15);
+      EXPECT_GT(r.min_body, 0.0);
+    }
+  }
+}
+
+TEST(ClosedLoop, DrivesHomeFromWhereEpisodesEndAtWallEndsAndBesideTheParkedRobot) {
+  // Where drives home timed out in Fig. 6 runs: just past the interior walls' ends, facing along them, and between
+  // the parked robot and the wall beside it. Each is a local minimum: every arc toward the path grazes the
+  // obstacle, and turning in place swings the LiDAR back in.
+  const Pose2D starts[] = {{1.02, 1.37, -0.53}, {0.92, 1.35, -2.08}, {1.18, 1.27, -2.98},
+                           {2.34, 0.5, 1.59},   {2.28, 0.45, 3.03},  {1.86, 1.71, -2.39}};
+  for (unsigned seed = 0; seed < 2; ++seed) {
+    for (const Pose2D& start : starts) {
+      const Outcome r = driveHome(start, seed);
+      EXPECT_TRUE(r.reached) << "seed " << seed << " from (" << start.x << ", " << start.y << ", " << start.yaw
+                             << "): " << r.str();
       EXPECT_GT(r.min_body, 0.0);
     }
   }

@@ -23,7 +23,7 @@ TEST(Params, DefaultsAreTheShippedBurgerSetUp) {
   EXPECT_DOUBLE_EQ(p.takeover_distance, 0.17);
   EXPECT_DOUBLE_EQ(p.dwa.footprint.radius, 0.105);
   EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_x, -0.032);
-  EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_radius, 0.14);
+  EXPECT_DOUBLE_EQ(p.dwa.footprint.sensor_radius, 0.15);
   EXPECT_DOUBLE_EQ(p.hand_back.margin, 0.05);
   EXPECT_EQ(p.hand_back.scans, 2);
   EXPECT_DOUBLE_EQ(p.dwa.robot.max_v, 0.22);

@@ -317,4 +317,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    if "OPENBLAS_NUM_THREADS" not in os.environ:
+        # One run per core: numpy's BLAS threads in each would spin on the other runs' cores. BLAS reads its thread
+        # count once, as numpy loads, so the command starts again with it set.
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+        os.execv(sys.executable, [sys.executable, "-m", "tb_bringup.fig6", *sys.argv[1:]])
     sys.exit(main())

@@ -87,9 +87,10 @@ class AssistController {
   int replan_counter_ = 0;
   StuckDetector stuck_;
   double recovery_until_ = 0.0, recovery_w_ = 0.0;
-  double rotate_sign_ = 0.0;     // the direction of the turn in place in progress (0: none)
-  bool rotate_blocked_ = false;  // that turn was blocked both ways: plan arcs until the path is ahead
-  bool backing_up_ = false;      // reversing out of the clearance, until backup_margin beyond it
+  std::optional<Velocity> escape_;  // the way out chosen as the recovery started (escapeCommand), held through it
+  double rotate_sign_ = 0.0;        // the direction of the turn in place in progress (0: none)
+  bool rotate_blocked_ = false;     // that turn was blocked both ways: plan arcs until the path is ahead
+  bool backing_up_ = false;         // reversing out of the clearance, until backup_margin beyond it
 };
 
 // How a drive home ends, checked once per step.

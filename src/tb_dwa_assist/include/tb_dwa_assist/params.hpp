@@ -18,10 +18,10 @@ struct ArbiterParams {
   double takeover_distance = 0.17;  // m: the DWA drives when the closest scan return is this close (paper §3.4)
   HandBack hand_back;               // when it gives control back (ours: release_margin, release_scans, ...)
   // Map and global path
-  double inflation = 0.14;       // m: A* keeps the robot centre this far from occupied cells
-  double lookahead = 0.4;        // m along the A* path
-  double path_clearance = 0.35;  // m: A* pays extra for cells closer than this to an obstacle
-  double local_radius = 0.8;     // m: half-size of the local obstacle field
+  double inflation = 0.14;      // m: A* keeps the robot centre this far from occupied cells
+  double lookahead = 0.4;       // m along the A* path
+  double path_clearance = 0.5;  // m: A* pays extra for cells closer than this to an obstacle
+  double local_radius = 0.8;    // m: half-size of the local obstacle field
   double local_resolution = 0.01;
   int occupied_threshold = 65;  // OccupancyGrid value from which a cell is occupied (map_server's 0.65)
   UnknownPolicy unknown_cells = UnknownPolicy::kFree;
@@ -40,17 +40,19 @@ struct ArbiterParams {
   double backup_speed = 0.05;     // m/s reversing when already inside the clearance (0: never reverse)
   double backup_check = 0.4;      // s of reversing that must leave the obstacle behind
   double backup_margin = 0.02;    // m beyond the clearance the back-up goes on to, once started
+  double escape_gap = 0.05;       // m: recovering with less gap than this, first move out (escapeCommand)
+  double escape_speed = 0.1;      // m/s of that move, forward or back (0: never; turn toward free space only)
   double rotate_threshold = 1.0;  // rad: driving home, turn in place first when the path is this far off (0: never)
 
   // The Burger with its LiDAR disc kept clear: the DQN ends an episode when a scan range drops below its collision
-  // distance, measured from the LiDAR 3.2 cm behind the centre; 0.14 m on the field, whose distances read 1.4 cells
+  // distance, measured from the LiDAR 3.2 cm behind the centre; 0.15 m on the field, whose distances read 1.4 cells
   // short, keeps a noisy minimum off 0.13 m (docs/method.md). Heading and clearance weigh the same at a wall (the
   // clearance weight fades with the robot's gap): with Fox's 10:1 the arbiter drove back into the walls it was
   // called to keep the robot off.
   static DwaConfig defaultDwa() {
     DwaConfig c;
     c.footprint.sensor_x = -0.032;
-    c.footprint.sensor_radius = 0.14;
+    c.footprint.sensor_radius = 0.15;
     c.c2 = 1.0;
     c.c3 = 1.0;
     return c;

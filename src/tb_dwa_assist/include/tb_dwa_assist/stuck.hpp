@@ -30,6 +30,17 @@ class StuckDetector {
 std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
                                       double speed, double duration, double dt, double below = 0.0);
 
+// Stuck close to an obstacle, where every forward arc toward the target grazes it and turning in place swings the
+// LiDAR back in: of reversing, turning in place and creeping forward, each straight or turning either way at `w`,
+// the command whose arc over `duration` ends farthest out, never reading deeper than the start on the way; nothing
+// when none ends at least a centimetre farther out.
+std::optional<Velocity> escapeCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
+                                      double speed, double w, double duration, double dt);
+
+// Whether `vel` held for `duration` reads the gap more than a field cell below the start's anywhere on the way.
+bool deepens(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint, const Velocity& vel,
+             double duration, double dt);
+
 // Turn in place toward the freest direction (largest scan range), at `w` rad/s.
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w);
 
