@@ -56,6 +56,7 @@ class AssistRun:
     map_yaml: str = ""
     eval_episodes: int = 20
     overrides: dict | None = None  # merged over the training config (the graph's overrides:=)
+    dwa_overrides: dict | None = None  # merged over config/dwa.yaml (a variant of the arbiter)
 
 
 def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
@@ -75,7 +76,7 @@ def slam_localization_config() -> SlamConfig:
 def make_env(run: AssistRun, world: World, sim_config: SimConfig, takeover_distance: float) -> AssistEnv:
     if run.localization not in LOCALIZATION:
         raise ValueError(f"localization: expected one of {LOCALIZATION}, got {run.localization!r}")
-    params = arbiter_params(takeover_distance)
+    params = arbiter_params(takeover_distance, run.dwa_overrides)
     poses: PoseSource
     map_grid = None
     if run.localization == "saved_map":

@@ -162,6 +162,7 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
         map_yaml=str(map_yaml or ""),
         eval_episodes=args.eval_episodes,
         overrides=yaml.safe_load(args.overrides) or None,
+        dwa_overrides=yaml.safe_load(args.dwa_overrides) or None,
     )
 
 
@@ -228,6 +229,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--port", type=int, default=11411, help="graph: first ROS master port; job k uses port + k")
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
+    p.add_argument(
+        "--dwa-overrides", default="{}", help="in-process: YAML mapping over config/dwa.yaml (an arbiter variant)"
+    )
     p.add_argument("--record", action="store_true", help="graph: record a bag of every run")
     p.add_argument("--plot-only", action="store_true")
     args = p.parse_args(argv)
@@ -237,11 +241,15 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.error("--map-source truth: only with --backend inprocess (the graph has no perfect localization)")
     if args.seeds < 1 or args.episodes < 1 or args.jobs < 1 or args.eval_episodes < 0:
         p.error("--seeds, --episodes and --jobs: expected >= 1, --eval-episodes >= 0")
-    try:
-        if not isinstance(yaml.safe_load(args.overrides) or {}, dict):
-            raise yaml.YAMLError("not a mapping")
-    except yaml.YAMLError as exc:
-        p.error(f"--overrides: expected a YAML mapping, got {args.overrides!r} ({exc})")
+    for option in ("overrides", "dwa_overrides"):
+        text = getattr(args, option)
+        try:
+            if not isinstance(yaml.safe_load(text) or {}, dict):
+                raise yaml.YAMLError("not a mapping")
+        except yaml.YAMLError as exc:
+            p.error(f"--{option.replace('_', '-')}: expected a YAML mapping, got {text!r} ({exc})")
+    if args.backend == "graph" and yaml.safe_load(args.dwa_overrides):
+        p.error("--dwa-overrides: only with --backend inprocess (the graph's arbiter reads config/dwa.yaml)")
     return args
 
 
@@ -299,6 +307,7 @@ def main(argv: list[str] | None = None) -> int:
         "map": None if map_yaml is None else str(map_yaml),
         "reset": "drive home (DWA), teleport when it fails",
         "eval_episodes": args.eval_episodes,
+        "dwa_overrides": yaml.safe_load(args.dwa_overrides) or {},
         "code_version": code_version(),
     }
     summary, curves = summarize(out, protocol, args.episodes)

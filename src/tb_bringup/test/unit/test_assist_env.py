@@ -15,6 +15,7 @@ from tb_slam.grid import GridSpec
 from tb_slam.mapio import SavedMap
 from tb_stage_sim.config import noise_profile
 from tb_stage_sim.raster import rasterize
+from tb_stage_sim.world import load_world
 
 SHORT = {"task": {"max_steps": 60}, "learner": {"replay_capacity": 5000}}
 
@@ -129,3 +130,16 @@ def test_perfect_localization_follows_the_true_pose_while_odometry_drifts():
     assert math.hypot(x - truth.x, y - truth.y) < 1e-9 and abs(math.remainder(yaw - truth.yaw, 2 * math.pi)) < 1e-6
     # lds01's wheel slip moved odometry away from the truth: the static map -> odom would have been wrong
     assert math.hypot(odom.x - truth.x, odom.y - truth.y) > 1e-3
+
+
+def test_an_arbiter_variant_reaches_the_run_and_a_bad_key_is_named(tmp_path, capsys):
+    world = load_world("maze_physical", noise_profile("gazebo").robot_radius)
+    run = AssistRun(seed=0, episodes=1, noise="gazebo", dwa_overrides={"release_scans": 3, "release_margin": 0.0})
+    env = make_env(run, world, noise_profile("gazebo"), 0.17)
+    assert (env.params.release_scans, env.params.release_margin) == (3, 0.0)
+    assert env.params.home_timeout == 120.0  # the rest from dwa.yaml
+    with pytest.raises(ValueError, match="release_scanz"):
+        make_env(AssistRun(seed=0, dwa_overrides={"release_scanz": 3}), world, noise_profile("gazebo"), 0.17)
+    with pytest.raises(SystemExit):
+        fig6_main(["--backend", "graph", "--dwa-overrides", "{release_scans: 3}", "--out", str(tmp_path)])
+    assert "--dwa-overrides: only with --backend inprocess" in capsys.readouterr().err
