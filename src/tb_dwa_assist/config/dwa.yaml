@@ -38,8 +38,8 @@ stuck_time: 3.0            # s without 5 cm of progress -> rotate toward free sp
 recovery_turn: 1.0         # rad/s
 recovery_time: 1.0         # s of turning once stuck
 backup_speed: 0.05         # m/s reversing when already inside the clearance (0: never reverse)
-escape_gap: 0.05           # m: recovering (stuck, or no admissible arc) with less gap than this, first move out ...
-escape_speed: 0.1          # m/s ... forward or back, straight or turning, whichever ends farthest out (0: never)
+escape_gap: 0.05           # m: driving home, recovering (stuck, no admissible arc) this close: first move out
+escape_speed: 0.1          # m/s: forward or back, straight or turning, whichever ends farthest out (0: never)
 rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
 backup_margin: 0.02        # m beyond the clearance a back-up goes on to, once started

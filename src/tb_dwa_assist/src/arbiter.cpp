@@ -110,7 +110,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
     if (away.x != 0.0 || away.y != 0.0) target = {pose.x + away.x, pose.y + away.y};
   }
   out.steered = target;
-  if (in.rotate_first && params_.rotate_threshold > 0.0) {
+  if (in.drive_home && params_.rotate_threshold > 0.0) {
     const double error = wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.yaw);
     if (std::abs(error) <= params_.rotate_threshold) rotate_blocked_ = false;
     if (std::abs(error) > params_.rotate_threshold && !rotate_blocked_) {
@@ -143,7 +143,9 @@ AssistCommand AssistController::command(const AssistInput& in) {
                                          params_.recovery_turn);
     out.mode = AssistMode::kRecovery;
     escape_.reset();
-    if (params_.escape_speed > 0.0 && gapAt(pose, field, c.footprint) < params_.escape_gap) {
+    // Driving home only: during a takeover the way out is the hand-back, and a move out held for a second took
+    // the robot in and out of the takeover distance (24 takeovers per episode instead of 7, a third of the goals).
+    if (in.drive_home && params_.escape_speed > 0.0 && gapAt(pose, field, c.footprint) < params_.escape_gap) {
       const double duration = std::max(params_.recovery_time, c.period);
       escape_ = escapeCommand(pose, field, c.footprint, params_.escape_speed, params_.recovery_turn, duration, c.dt);
     }

@@ -310,7 +310,7 @@ class Arbiter {
     in.now = clockNow().toSec();
     in.target = target;
     in.has_goal = has_goal;
-    in.rotate_first = rotate_first;
+    in.drive_home = rotate_first;
     tb::AssistCommand c = assist_.command(in);
     if (c.no_path)
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);

@@ -181,7 +181,7 @@ PYBIND11_MODULE(_core, m) {
           "command",
           [](tb::AssistController& c, std::tuple<double, double, double> robot, std::tuple<double, double> current,
              const py::array& ranges, double angle_min, double angle_increment, double range_min, double range_max,
-             double now, std::tuple<double, double> target, bool has_goal, bool rotate_first) {
+             double now, std::tuple<double, double> target, bool has_goal, bool drive_home) {
             const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
             tb::AssistInput in;
             in.pose = pose("pose", robot);
@@ -194,7 +194,7 @@ PYBIND11_MODULE(_core, m) {
             in.now = now;
             in.target = point("target", target);
             in.has_goal = has_goal;
-            in.rotate_first = rotate_first;
+            in.drive_home = drive_home;
             const tb::AssistCommand out = c.command(in);
             py::dict d;
             d["v"] = out.cmd.v;
@@ -214,7 +214,7 @@ PYBIND11_MODULE(_core, m) {
           },
           py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
           py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("target"), py::arg("has_goal") = true,
-          py::arg("rotate_first") = false,
+          py::arg("drive_home") = false,
           "The DWA side's command: {v, w, mode (plan | recovery | rotate), steered, no_path, arcs, best}.");
 
   m.def(

@@ -141,27 +141,36 @@ TEST(Assist, OnceBackingOutItGoesOnToAMarginBeyondTheClearance) {
             AssistMode::kPlan);
 }
 
-TEST(Assist, WithNoAdmissibleArcCloseToAWallItMovesOutAndHoldsThatWayOut) {
+TEST(Assist, DrivingHomeWithNoAdmissibleArcCloseToAWallItMovesOutAndHoldsThatWayOut) {
   // Facing a wall a few millimetres outside the LiDAR disc, the target through it: no arc is admissible, and
-  // turning in place alone leaves the robot where it is. It moves out, farther from the wall, and keeps the same
-  // command for the recovery time instead of choosing again each step.
+  // turning in place alone leaves the robot where it is. Driving home it moves out, farther from the wall, and
+  // keeps the same command for the recovery time instead of choosing again each step.
   const ArbiterParams p;
-  AssistController c{p};
   const double edge = p.dwa.footprint.sensor_radius + 0.016;
   const WallScan near = wallAhead(edge + 0.005);
-  const AssistCommand first = c.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.0));
+  auto home = [&](const ScanView& scan, double now) {
+    AssistInput in = at({0, 0, 0}, scan, {2.0, 0.0}, now);
+    in.drive_home = true;
+    in.has_goal = true;
+    return in;
+  };
+  AssistController c{p};
+  const AssistCommand first = c.command(home(near.view(), 0.0));
   ASSERT_EQ(first.mode, AssistMode::kRecovery);
   EXPECT_LT(first.cmd.v, 0.0);  // away from the wall ahead
-  const AssistCommand held = c.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.4));
+  const AssistCommand held = c.command(home(near.view(), 0.4));
   EXPECT_EQ(held.mode, AssistMode::kRecovery);
   EXPECT_EQ(held.cmd.v, first.cmd.v);
   EXPECT_EQ(held.cmd.w, first.cmd.w);
-  // after the recovery time the planner decides again; without escape_speed the robot only turns toward free space
-  EXPECT_EQ(c.command(at({0, 0, 0}, wallAhead(0.6).view(), {2.0, 0.0}, p.recovery_time + 0.1)).mode, AssistMode::kPlan);
+  // after the recovery time the planner decides again
+  EXPECT_EQ(c.command(home(wallAhead(0.6).view(), p.recovery_time + 0.1)).mode, AssistMode::kPlan);
+  // A takeover (the DQN waits to be handed back) and a drive home without escape_speed only turn.
+  AssistController takeover{p};
+  EXPECT_EQ(takeover.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.0)).cmd.v, 0.0);
   ArbiterParams turn_only = p;
   turn_only.escape_speed = 0.0;
   AssistController t{turn_only};
-  EXPECT_EQ(t.command(at({0, 0, 0}, near.view(), {2.0, 0.0}, 0.0)).cmd.v, 0.0);
+  EXPECT_EQ(t.command(home(near.view(), 0.0)).cmd.v, 0.0);
 }
 
 TEST(Assist, WithoutAGoalItSteersAwayFromTheClosestObstacle) {
@@ -187,7 +196,7 @@ TEST(Assist, DriveHomeTurnsTowardAPathBehindItAndKeepsTheDirection) {
   AssistController c{ArbiterParams{}};
   const WallScan s = wallAhead(3.4);
   AssistInput in = at({0, 0, 0}, s.view(), {-1.0, 0.05});
-  in.rotate_first = true;
+  in.drive_home = true;
   const AssistCommand first = c.command(in);
   EXPECT_EQ(first.mode, AssistMode::kRotate);
   EXPECT_EQ(first.cmd.v, 0.0);

@@ -40,7 +40,7 @@ struct Outcome {
   }
 };
 
-AssistInput inputOf(const KinematicLoop& loop, Point target, bool has_goal, bool rotate_first) {
+AssistInput inputOf(const KinematicLoop& loop, Point target, bool has_goal, bool drive_home) {
   AssistInput in;
   in.pose = loop.pose();
   in.current = loop.current();
@@ -48,7 +48,7 @@ AssistInput inputOf(const KinematicLoop& loop, Point target, bool has_goal, bool
   in.now = loop.now();
   in.target = target;
   in.has_goal = has_goal;
-  in.rotate_first = rotate_first;
+  in.drive_home = drive_home;
   return in;
 }
 
@@ -103,7 +103,7 @@ Outcome assisted(test::World world, Pose2D start, Point target, bool has_goal, i
   return out;
 }
 
-// A drive home as the node runs it: the controller with rotate_first until within home_tolerance, or the timeout.
+// A drive home as the node runs it: the controller with drive_home until within home_tolerance, or the timeout.
 Outcome driveHome(Pose2D start, unsigned seed, Point* end = nullptr, const ArbiterParams& params = {}) {
   KinematicLoop loop(test::mazeWorld(), start, kSigma, seed);
   AssistController assist(params);

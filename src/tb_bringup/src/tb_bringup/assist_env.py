@@ -220,7 +220,7 @@ class AssistEnv:
         p = self.sim.odom_pose
         return arbiter_compose(self.poses.map_to_odom, (p.x, p.y, p.yaw))
 
-    def _command(self, target: tuple[float, float], has_goal: bool, rotate_first: bool) -> dict:
+    def _command(self, target: tuple[float, float], has_goal: bool, drive_home: bool) -> dict:
         lidar = self.lidar
         return self.assist.command(
             self._arbiter_pose(),
@@ -233,7 +233,7 @@ class AssistEnv:
             now=ros_seconds(self.sim.time_ns),
             target=target,
             has_goal=has_goal,
-            rotate_first=rotate_first,
+            drive_home=drive_home,
         )
 
     def _drive(self, v: float, w: float) -> bool:

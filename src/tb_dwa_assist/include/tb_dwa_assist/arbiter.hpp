@@ -38,11 +38,12 @@ struct AssistInput {
   Pose2D pose;       // base_footprint in the map frame
   Velocity current;  // from odometry
   ScanView scan;
-  double now = 0.0;           // s (sim time)
-  Point target;               // the goal, or a point ahead of the robot
-  bool has_goal = true;       // plan a path to the target and judge progress on it; false: steer away from the
-                              // closest obstacle (the target only where nothing is near)
-  bool rotate_first = false;  // drive home: turn in place toward the path when facing away from it
+  double now = 0.0;         // s (sim time)
+  Point target;             // the goal, or a point ahead of the robot
+  bool has_goal = true;     // plan a path to the target and judge progress on it; false: steer away from the
+                            // closest obstacle (the target only where nothing is near)
+  bool drive_home = false;  // driving home (no DQN to hand back to): turn in place toward the path when facing
+                            // away from it, and recover by moving out of local minima (escape_*)
 };
 
 struct AssistCommand {
