@@ -193,6 +193,15 @@ const char* outcomeName(DriveHomeOutcome outcome) {
   return "?";
 }
 
+DriveHomeLimits driveHomeLimits(double tolerance, double timeout, const ArbiterParams& p) {
+  DriveHomeLimits limits;
+  limits.tolerance = tolerance > 0 ? tolerance : p.home_tolerance;
+  limits.timeout = timeout > 0 ? timeout : p.home_timeout;
+  limits.no_sensor_abort = p.no_sensor_abort;
+  limits.wall_limit = std::max(30.0, limits.timeout * 5);
+  return limits;
+}
+
 DriveHomeOutcome judgeDriveHome(const DriveHomeStatus& s, const DriveHomeLimits& limits) {
   if (s.preempt_requested) return DriveHomeOutcome::kPreempted;
   // The simulator restarted: the robot is somewhere else, the caller decides again.
@@ -202,6 +211,23 @@ DriveHomeOutcome judgeDriveHome(const DriveHomeStatus& s, const DriveHomeLimits&
   if (s.elapsed > limits.timeout || s.elapsed_wall > limits.wall_limit)
     return s.fresh ? DriveHomeOutcome::kTimeout : DriveHomeOutcome::kNoSensors;
   return DriveHomeOutcome::kContinue;
+}
+
+DriveHomeOutcome DriveHome::judge(const DriveHomeStep& step, const AssistController& assist) {
+  DriveHomeStatus& s = status_;
+  s.fresh = step.fresh;
+  if (step.fresh) fresh_at_ = step.elapsed_wall;
+  s.remaining = step.pose ? std::hypot(target_.x - step.pose->x, target_.y - step.pose->y) : 1e9;
+  s.preempt_requested = step.preempt_requested;
+  s.time_jumped = step.time_jumped;
+  s.since_fresh_wall = step.elapsed_wall - fresh_at_;
+  s.elapsed = step.elapsed;
+  s.elapsed_wall = step.elapsed_wall;
+  const DriveHomeOutcome outcome = judgeDriveHome(s, limits_);
+  if (outcome == DriveHomeOutcome::kContinue && s.fresh && step.pose && assist.hasMap() &&
+      !assist.reachable({step.pose->x, step.pose->y}, target_))
+    return DriveHomeOutcome::kNoPath;
+  return outcome;
 }
 
 }  // namespace tb_dwa_assist

@@ -1,109 +1,31 @@
 // dwa_arbiter: passes the DQN's command through, or the DWA's when the closest obstacle is within the takeover
-// distance (paper §3.4, Fig. 3b); drives the robot home between episodes. Only message, parameter and time
-// conversion lives here; planning is the tb_dwa_core library.
+// distance (paper §3.4, Fig. 3b); drives the robot home between episodes. Here: topics, the lockstep wait, tf and
+// the action; messages and parameters are translated in ros_conversions, and the policy is the tb_dwa_core library.
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PoseStamped.h>
-#include <geometry_msgs/Twist.h>
-#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <sensor_msgs/LaserScan.h>
 #include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DriveHomeAction.h>
-#include <tb_msgs/DwaCandidates.h>
-#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
 
 #include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/freshness.hpp"
 #include "tb_dwa_assist/params.hpp"
+#include "tb_dwa_assist/ros_conversions.hpp"
+#include "tb_dwa_assist/stamps.hpp"
 
 namespace tb = tb_dwa_assist;
-
-namespace {
-
-// The node's private parameters (nested mappings as "planner/max_v") into the one params struct; an unknown key
-// or a bad value throws std::invalid_argument naming it.
-void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, tb::ArbiterParams& p) {
-  for (auto it = value.begin(); it != value.end(); ++it) {
-    const std::string key = prefix + it->first;
-    XmlRpc::XmlRpcValue v = it->second;
-    switch (v.getType()) {
-      case XmlRpc::XmlRpcValue::TypeStruct:
-        readParams(v, key + "/", p);
-        break;
-      case XmlRpc::XmlRpcValue::TypeBoolean:
-        tb::setParam(p, key, bool(v));
-        break;
-      case XmlRpc::XmlRpcValue::TypeInt:
-        tb::setParam(p, key, int(v));
-        break;
-      case XmlRpc::XmlRpcValue::TypeDouble:
-        tb::setParam(p, key, double(v));
-        break;
-      case XmlRpc::XmlRpcValue::TypeString:
-        tb::setParam(p, key, std::string(v));
-        break;
-      default:
-        throw std::invalid_argument("parameter '" + key + "': expected a number, a boolean or a string, got " +
-                                    v.toXml());
-    }
-  }
-}
-
-bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
-
-// A takeover's controller as the message names it.
-uint8_t controllerOf(tb::AssistMode mode) {
-  switch (mode) {
-    case tb::AssistMode::kRecovery:
-      return tb_msgs::ArbiterState::RECOVERY;
-    case tb::AssistMode::kRotate:
-      return tb_msgs::ArbiterState::ROTATE;
-    case tb::AssistMode::kPlan:
-      break;
-  }
-  return tb_msgs::ArbiterState::DWA;
-}
-
-// The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
-std::string outcomeConstant(tb::DriveHomeOutcome o) {
-  using R = tb_msgs::DriveHomeResult;
-  switch (o) {
-    case tb::DriveHomeOutcome::kReached:
-      return R::REACHED;
-    case tb::DriveHomeOutcome::kPreempted:
-      return R::PREEMPTED;
-    case tb::DriveHomeOutcome::kTimeJump:
-      return R::TIME_JUMP;
-    case tb::DriveHomeOutcome::kNoSensors:
-      return R::NO_SENSORS;
-    case tb::DriveHomeOutcome::kTimeout:
-      return R::TIMEOUT;
-    case tb::DriveHomeOutcome::kNoPath:
-      return R::NO_PATH;
-    case tb::DriveHomeOutcome::kContinue:
-      break;
-  }
-  return "";
-}
-
-tb::ArbiterParams loadParams(const ros::NodeHandle& pnh) {
-  tb::ArbiterParams p;
-  XmlRpc::XmlRpcValue all;
-  if (pnh.getParam("", all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) readParams(all, "", p);
-  tb::validate(p);
-  return p;
-}
-
-}  // namespace
 
 class Arbiter {
  public:
@@ -134,12 +56,7 @@ class Arbiter {
   // --- inputs ---------------------------------------------------------------------------------------------------
   void onMap(const nav_msgs::OccupancyGridConstPtr& m) {
     try {
-      const auto& o = m->info.origin;
-      if (std::abs(tf2::getYaw(o.orientation)) > 1e-6)
-        throw std::invalid_argument("map: rotated origins are not supported");
-      tb::Grid grid =
-          tb::Grid::fromOccupancy(static_cast<int>(m->info.width), static_cast<int>(m->info.height), m->info.resolution,
-                                  {o.position.x, o.position.y}, m->data, p_.occupied_threshold, p_.unknown_cells);
+      tb::Grid grid = tb::gridOf(*m, p_);
       std::lock_guard<std::mutex> lock(mutex_);
       assist_.setMap(std::move(grid));
       ROS_INFO("dwa_arbiter: map %ux%u at %.3f m", m->info.width, m->info.height, m->info.resolution);
@@ -157,13 +74,14 @@ class Arbiter {
     bool jumped = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (scan_ && s->header.stamp < scan_->header.stamp &&
-          (scan_->header.stamp - ros::Time::now()).toSec() <= 1.0) {  // the clock did not go back: a late message
+      const auto last = scan_ ? std::optional<std::int64_t>(scan_->header.stamp.toNSec()) : std::nullopt;
+      const tb::StampOrder order = tb::stampOrder(s->header.stamp.toNSec(), last, ros::Time::now().toNSec());
+      if (order == tb::StampOrder::kLate) {
         ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /scan at %.3f is older than the last one (%.3f): out of order, dropped",
                           s->header.stamp.toSec(), scan_->header.stamp.toSec());
         return;
       }
-      jumped = scan_ && s->header.stamp < scan_->header.stamp;
+      jumped = order == tb::StampOrder::kClockBack;
       if (jumped) {
         // A restarted simulator starts its clock again: what was learnt about the old timeline means nothing now.
         ROS_WARN("dwa_arbiter: /scan went back in time by %.3f s (simulator restarted?): starting over",
@@ -215,13 +133,8 @@ class Arbiter {
   void onGoal(const geometry_msgs::PoseStampedConstPtr& g) {
     geometry_msgs::PoseStamped in_map;
     try {
-      // Wall-time polling: in lockstep sim time stands still, so tf's own timeout would never expire.
       geometry_msgs::PoseStamped at_latest = *g;
-      for (int i = 0; i < 20 && !tf_buffer_.canTransform(p_.map_frame, g->header.frame_id, g->header.stamp); ++i) {
-        ros::WallDuration(0.005).sleep();
-      }
-      if (!tf_buffer_.canTransform(p_.map_frame, g->header.frame_id, g->header.stamp))
-        at_latest.header.stamp = ros::Time(0);
+      if (!canTransformSoon(p_.map_frame, g->header.frame_id, g->header.stamp)) at_latest.header.stamp = ros::Time(0);
       in_map = tf_buffer_.transform(at_latest, p_.map_frame);
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /goal in '%s' not usable in '%s': %s", g->header.frame_id.c_str(),
@@ -241,8 +154,7 @@ class Arbiter {
       // never on the one the previous decision used: topics arrive on separate connections, in any order. None
       // within the wait means the simulator is not stepping (its /clock stops with it, so sim-time ages cannot say).
       std::unique_lock<std::mutex> lock(mutex_);
-      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500),
-                                   [&] { return scan_ && scan_->header.stamp > used_scan_ && odomOfScan(); });
+      answered = waitForScanAfter(lock, used_scan_);
     }
     tb_msgs::ArbiterState state;
     state.dqn_cmd = dqn;
@@ -255,7 +167,7 @@ class Arbiter {
     state.header.stamp = used_scan_;  // the scan this decision answers: the agent pairs them by stamp
     const double closest = tb::closestReturn(scanView());
     state.closest_obstacle = closest;
-    if (!finite(dqn)) {
+    if (!tb::finite(dqn)) {
       state.controller = tb_msgs::ArbiterState::STOP;
       state.reason = "non-finite DQN command";
       ROS_WARN_THROTTLE(2.0, "dwa_arbiter: non-finite /dql/cmd_vel refused");
@@ -265,13 +177,10 @@ class Arbiter {
       ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
     } else if (const tb::Takeover::Decision d = takeover_.update(closest); d.dwa) {
       if (d.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
-      state.reason = d.new_takeover || closest <= p_.takeover_distance
-                         ? "closest " + std::to_string(closest) + " <= " + std::to_string(p_.takeover_distance)
-                         : "handing back once closest > " + std::to_string(p_.takeover_distance + p_.hand_back.margin) +
-                               " for " + std::to_string(p_.hand_back.scans) + " scans";
+      state.reason = takeover_.reason(closest, d);
       const tb::AssistCommand c = assist(*pose, goal_ ? *goal_ : aheadOf(*pose), goal_.has_value(), false);
-      state.controller = controllerOf(c.mode);
-      out = twist(c.cmd);
+      state.controller = tb::controllerOf(c.mode);
+      out = tb::twist(c.cmd);
       ++dwa_steps_;
     } else {
       state.controller = tb_msgs::ArbiterState::DQN;
@@ -281,37 +190,14 @@ class Arbiter {
     publish(out, state);
   }
 
-  // --- helpers: called with mutex_ held, except scanStamp() and robotPose(), which must be called without it
-  // --------------------------------------------------------------------------------------
-  tb::ScanView scanView() const {
-    tb::ScanView v;
-    if (!scan_) return v;
-    v.ranges = scan_->ranges.data();
-    v.count = scan_->ranges.size();
-    v.angle_min = scan_->angle_min;
-    v.angle_increment = scan_->angle_increment;
-    v.range_min = scan_->range_min;
-    v.range_max = scan_->range_max;
-    return v;
-  }
-
-  static geometry_msgs::Twist twist(const tb::Velocity& v) {
-    geometry_msgs::Twist t;
-    t.linear.x = v.v;
-    t.angular.z = v.w;
-    return t;
-  }
+  // --- helpers: called with mutex_ held, except scanStamp(), robotPose() and canTransformSoon(), which must be
+  // called without it ---------------------------------------------------------------------------------------------
+  tb::ScanView scanView() const { return scan_ ? tb::scanView(*scan_) : tb::ScanView{}; }
 
   tb::AssistCommand assist(const tb::Pose2D& pose, tb::Point target, bool has_goal, bool rotate_first) {
-    tb::AssistInput in;
-    in.pose = pose;
-    in.current = {odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
-    in.scan = scanView();
-    in.now = clockNow().toSec();
-    in.target = target;
-    in.has_goal = has_goal;
-    in.rotate_first = rotate_first;
-    tb::AssistCommand c = assist_.command(in);
+    const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
+    tb::AssistCommand c =
+        assist_.command({pose, current, scanView(), clockNow().toSec(), target, has_goal, rotate_first});
     if (c.no_path)
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
     if (c.plan) publishCandidates(pose, c.steered, *c.plan);
@@ -320,28 +206,15 @@ class Arbiter {
 
   bool sensorsFresh(std::string* why) const {
     const ros::Time now = ros::Time::now();
-    if (!scan_ || (now - scan_->header.stamp).toSec() > p_.sensor_timeout) {
-      *why = "no /scan younger than " + std::to_string(p_.sensor_timeout) + " s";
-      return false;
-    }
-    if (!odom_ || (now - odom_->header.stamp).toSec() > p_.sensor_timeout) {
-      *why = "no /odom younger than " + std::to_string(p_.sensor_timeout) + " s";
-      return false;
-    }
-    // With a simulator's clock, sim time stops when the simulator dies and every stamp stays "young": ask the wall
-    // clock too. In lockstep nothing arrives between commands; there the wait for the answering scan decides.
     const ros::WallTime wall = ros::WallTime::now();
-    if (!p_.sync_to_clock &&
-        ((wall - scan_wall_).toSec() > p_.wall_timeout || (wall - odom_wall_).toSec() > p_.wall_timeout)) {
-      *why = "no /scan and /odom received for " + std::to_string(p_.wall_timeout) + " s (wall)";
-      return false;
-    }
-    if (!map_odom_wall_.isZero() && !map_odom_static_ && (wall - map_odom_wall_).toSec() > p_.wall_timeout) {
-      *why = "no tf " + p_.map_frame + " -> " + p_.odom_frame + " for " + std::to_string(p_.wall_timeout) +
-             " s (wall): is SLAM running?";
-      return false;
-    }
-    return true;
+    tb::SensorAges ages;
+    if (scan_) ages.scan = (now - scan_->header.stamp).toSec(), ages.scan_wall = (wall - scan_wall_).toSec();
+    if (odom_) ages.odom = (now - odom_->header.stamp).toSec(), ages.odom_wall = (wall - odom_wall_).toSec();
+    if (!map_odom_wall_.isZero()) ages.map_odom_wall = (wall - map_odom_wall_).toSec();
+    ages.map_odom_static = map_odom_static_;
+    const std::optional<std::string> stale = tb::staleReason(ages, p_);
+    if (stale) *why = *stale;
+    return !stale;
   }
 
   // The controller's time. In lockstep the latest scan's stamp: the clock stands at it while nodes think, but
@@ -353,9 +226,21 @@ class Arbiter {
   // own connection: deciding without it would use the previous step's velocity).
   bool odomOfScan() const { return odom_ && odom_->header.stamp >= scan_->header.stamp; }
 
+  // Up to 0.5 s (wall) for a scan stamped after `after`, with its odometry.
+  bool waitForScanAfter(std::unique_lock<std::mutex>& lock, const ros::Time& after) {
+    return scan_cv_.wait_for(lock, std::chrono::milliseconds(500),
+                             [&] { return scan_ && scan_->header.stamp > after && odomOfScan(); });
+  }
+
   ros::Time scanStamp() {
     std::lock_guard<std::mutex> lock(mutex_);
     return scan_ ? scan_->header.stamp : ros::Time(0);
+  }
+
+  // Wall-time polling for up to 0.1 s: in lockstep sim time stands still, so tf's own timeout would never expire.
+  bool canTransformSoon(const std::string& target, const std::string& source, const ros::Time& at) {
+    for (int i = 0; i < 20 && !tf_buffer_.canTransform(target, source, at); ++i) ros::WallDuration(0.005).sleep();
+    return tf_buffer_.canTransform(target, source, at);
   }
 
   // The robot in the map frame at `at` (the scan's time): odom -> base at that time composed with the latest
@@ -366,31 +251,24 @@ class Arbiter {
     const std::optional<tb::Pose2D> base = freshPose(odom ? p_.odom_frame : p_.map_frame, at, why);
     if (!base || !odom) return base;
     try {
-      const auto c = tf_buffer_.lookupTransform(p_.map_frame, p_.odom_frame, ros::Time(0)).transform;
-      const double cyaw = tf2::getYaw(c.rotation);
-      return tb::Pose2D{c.translation.x + std::cos(cyaw) * base->x - std::sin(cyaw) * base->y,
-                        c.translation.y + std::sin(cyaw) * base->x + std::cos(cyaw) * base->y,
-                        tb::wrapAngle(cyaw + base->yaw)};
+      return tb::compose(tb::poseOf(tf_buffer_.lookupTransform(p_.map_frame, p_.odom_frame, ros::Time(0)).transform),
+                         *base);
     } catch (const tf2::TransformException& e) {
       *why = std::string("tf: ") + e.what();
       return std::nullopt;
     }
   }
 
-  // base_frame in `frame` at `at`, waiting a little in wall time for it (in lockstep sim time stands still, so
-  // tf's own timeouts would never expire), else the latest; nothing if that is older than sensor_timeout.
+  // base_frame in `frame` at `at` if it comes soon, else the latest; nothing if that is older than sensor_timeout.
   std::optional<tb::Pose2D> freshPose(const std::string& frame, ros::Time at, std::string* why) {
     try {
-      for (int i = 0; i < 20 && !at.isZero() && !tf_buffer_.canTransform(frame, p_.base_frame, at); ++i) {
-        ros::WallDuration(0.005).sleep();
-      }
-      if (!at.isZero() && !tf_buffer_.canTransform(frame, p_.base_frame, at)) at = ros::Time(0);
+      if (!at.isZero() && !canTransformSoon(frame, p_.base_frame, at)) at = ros::Time(0);
       const auto t = tf_buffer_.lookupTransform(frame, p_.base_frame, at);
       if ((ros::Time::now() - t.header.stamp).toSec() > p_.sensor_timeout && !t.header.stamp.isZero()) {
         *why = "tf " + frame + " -> " + p_.base_frame + " older than " + std::to_string(p_.sensor_timeout) + " s";
         return std::nullopt;
       }
-      return tb::Pose2D{t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
+      return tb::poseOf(t.transform);
     } catch (const tf2::TransformException& e) {
       *why = std::string("tf: ") + e.what();
       return std::nullopt;
@@ -402,25 +280,9 @@ class Arbiter {
   // For views (live_view, bags): every scored arc with its terms, as Nav2's DWB publishes critic scores.
   void publishCandidates(const tb::Pose2D& pose, const tb::Point& target, const tb::DwaResult& r) {
     if (candidates_pub_.getNumSubscribers() == 0) return;
-    tb_msgs::DwaCandidates msg;
+    tb_msgs::DwaCandidates msg = tb::candidatesMessage(pose, target, r, assist_.planner().config().horizon);
     msg.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
     msg.header.frame_id = p_.map_frame;
-    msg.start.x = pose.x;
-    msg.start.y = pose.y;
-    msg.start.theta = pose.yaw;
-    msg.horizon = static_cast<float>(assist_.planner().config().horizon);
-    for (const auto& c : r.candidates) {
-      msg.v.push_back(static_cast<float>(c.vel.v));
-      msg.w.push_back(static_cast<float>(c.vel.w));
-      msg.admissible.push_back(c.admissible);
-      msg.heading.push_back(static_cast<float>(c.heading));
-      msg.clearance.push_back(static_cast<float>(c.clearance));
-      msg.velocity.push_back(static_cast<float>(c.velocity));
-      msg.score.push_back(static_cast<float>(c.score));
-    }
-    msg.best = r.found ? r.best : -1;
-    msg.target.x = target.x;
-    msg.target.y = target.y;
     candidates_pub_.publish(msg);
   }
 
@@ -438,11 +300,6 @@ class Arbiter {
   void driveHome(const tb_msgs::DriveHomeGoalConstPtr& goal) {
     tb_msgs::DriveHomeResult result;
     const tb::Point target{goal->target.x, goal->target.y};
-    tb::DriveHomeLimits limits;
-    limits.tolerance = goal->tolerance > 0 ? goal->tolerance : p_.home_tolerance;
-    limits.timeout = goal->timeout > 0 ? goal->timeout : p_.home_timeout;
-    limits.no_sensor_abort = p_.no_sensor_abort;
-    limits.wall_limit = std::max(30.0, limits.timeout * 5);
     const ros::Time start = [this] {
       std::lock_guard<std::mutex> lock(mutex_);
       return clockNow();
@@ -468,13 +325,10 @@ class Arbiter {
       state.controller = tb_msgs::ArbiterState::DRIVE_HOME;
       state.reason = "waiting for a scan after the goal";
       publish(geometry_msgs::Twist(), state);
-      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return scan_ && scan_->header.stamp > before && odomOfScan();
-      }) || !p_.sync_to_clock;
+      answered = waitForScanAfter(lock, before) || !p_.sync_to_clock;
     }
-    ros::Time last_scan;
     const ros::WallTime wall_start = ros::WallTime::now();
-    ros::WallTime fresh_at = wall_start;  // when the sensors were last usable
+    tb::DriveHome home(target, tb::driveHomeLimits(goal->tolerance, goal->timeout, p_));
     while (ros::ok()) {
       std::string why;
       const std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
@@ -485,27 +339,19 @@ class Arbiter {
       state.closest_obstacle = tb::closestReturn(scanView());
       geometry_msgs::Twist out;
       if (!answered) why = "no new /scan within 0.5 s (wall) of the last command";
-      tb::DriveHomeStatus status;
-      status.fresh = answered && sensorsFresh(&why) && pose;
-      if (status.fresh) fresh_at = ros::WallTime::now();
-      status.remaining = pose ? std::hypot(target.x - pose->x, target.y - pose->y) : 1e9;
-      status.preempt_requested = action_->isPreemptRequested();
-      status.time_jumped = time_jumped_;
-      status.since_fresh_wall = (ros::WallTime::now() - fresh_at).toSec();
-      status.elapsed = (clockNow() - start).toSec();
-      status.elapsed_wall = (ros::WallTime::now() - wall_start).toSec();
-      result.distance = status.remaining;
-      tb::DriveHomeOutcome outcome = tb::judgeDriveHome(status, limits);
-      if (outcome == tb::DriveHomeOutcome::kContinue && status.fresh && assist_.hasMap() &&
-          !assist_.reachable({pose->x, pose->y}, target)) {
+      const bool fresh = answered && sensorsFresh(&why) && pose;
+      const tb::DriveHomeOutcome outcome =
+          home.judge({pose, fresh, action_->isPreemptRequested(), time_jumped_, (clockNow() - start).toSec(),
+                      (ros::WallTime::now() - wall_start).toSec()},
+                     assist_);
+      result.distance = home.status().remaining;
+      if (outcome == tb::DriveHomeOutcome::kNoPath)
         ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
-        outcome = tb::DriveHomeOutcome::kNoPath;  // unreachable (walled off or outside the map): stop and say so
-      }
       if (outcome != tb::DriveHomeOutcome::kContinue) {
         publish(out, state);  // stop
         lock.unlock();
         result.success = outcome == tb::DriveHomeOutcome::kReached;
-        result.outcome = outcomeConstant(outcome);
+        result.outcome = tb::outcomeConstant(outcome);
         if (outcome == tb::DriveHomeOutcome::kPreempted)
           action_->setPreempted(result);
         else if (result.success)
@@ -514,16 +360,16 @@ class Arbiter {
           action_->setAborted(result, result.outcome);
         return;
       }
-      if (status.fresh) {
+      if (fresh) {
         const tb::AssistCommand c = assist(*pose, target, true, true);
-        out = twist(c.cmd);
+        out = tb::twist(c.cmd);
         state.reason = c.mode == tb::AssistMode::kPlan ? "drive_home" : tb::modeName(c.mode);
       } else {
         state.reason = why;
       }
-      last_scan = scan_ ? scan_->header.stamp : ros::Time();
+      const ros::Time last_scan = scan_ ? scan_->header.stamp : ros::Time();
       publish(out, state);
-      if (!status.fresh) {
+      if (!fresh) {
         // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
         // (sim time) in a moment of wall time, before the missing node is back.
         lock.unlock();
@@ -531,13 +377,11 @@ class Arbiter {
         lock.lock();
       }
       tb_msgs::DriveHomeFeedback fb;
-      fb.distance = status.remaining;
+      fb.distance = home.status().remaining;
       fb.controller = state.reason;
       action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
-      answered = scan_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return scan_ && scan_->header.stamp > last_scan && odomOfScan();
-      }) || !p_.sync_to_clock;
+      answered = waitForScanAfter(lock, last_scan) || !p_.sync_to_clock;
     }
   }
 
@@ -568,7 +412,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<Arbiter> arbiter;
   try {
-    arbiter = std::make_unique<Arbiter>(nh, loadParams(pnh));
+    arbiter = std::make_unique<Arbiter>(nh, tb::loadParams(pnh));
   } catch (const std::invalid_argument& e) {
     ROS_FATAL("dwa_arbiter: %s", e.what());
     return 2;

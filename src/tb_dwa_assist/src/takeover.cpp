@@ -39,6 +39,13 @@ Takeover::Decision Takeover::update(double closest) {
   return d;
 }
 
+std::string Takeover::reason(double closest, const Decision& d) const {
+  if (d.new_takeover || closest <= distance_)
+    return "closest " + std::to_string(closest) + " <= " + std::to_string(distance_);
+  return "handing back once closest > " + std::to_string(distance_ + hand_back_.margin) + " for " +
+         std::to_string(hand_back_.scans) + " scans";
+}
+
 void Takeover::reset() {
   in_charge_ = false;
   steps_ = clear_ = 0;

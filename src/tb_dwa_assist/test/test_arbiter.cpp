@@ -250,3 +250,77 @@ TEST(DriveHome, OutcomesInTheirOrder) {
   EXPECT_EQ(judgeDriveHome(blind, lim), DriveHomeOutcome::kNoSensors);
   EXPECT_STREQ(outcomeName(DriveHomeOutcome::kNoPath), "no_path");
 }
+
+TEST(Takeover, TheReasonSaysWhyTheDwaDrives) {
+  Takeover t(0.17, HandBack{0.05, 2, 0});
+  const Takeover::Decision in = t.update(0.12);
+  EXPECT_EQ(t.reason(0.12, in), "closest 0.120000 <= 0.170000");
+  const Takeover::Decision holding = t.update(0.19);
+  ASSERT_TRUE(holding.dwa);
+  EXPECT_EQ(t.reason(0.19, holding), "handing back once closest > 0.220000 for 2 scans");
+}
+
+TEST(DriveHome, AGoalsLimitsFallBackOnTheParameters) {
+  ArbiterParams p;
+  p.home_tolerance = 0.2;
+  p.home_timeout = 4.0;
+  p.no_sensor_abort = 7.0;
+  const DriveHomeLimits defaults = driveHomeLimits(0.0, 0.0, p);
+  EXPECT_EQ(defaults.tolerance, 0.2);
+  EXPECT_EQ(defaults.timeout, 4.0);
+  EXPECT_EQ(defaults.no_sensor_abort, 7.0);
+  EXPECT_EQ(defaults.wall_limit, 30.0);  // at least 30 s of wall time
+  const DriveHomeLimits goal = driveHomeLimits(0.05, 60.0, p);
+  EXPECT_EQ(goal.tolerance, 0.05);
+  EXPECT_EQ(goal.timeout, 60.0);
+  EXPECT_EQ(goal.wall_limit, 300.0);
+}
+
+TEST(DriveHome, WallTimeWithoutSensorsCountsFromTheLastUsableStep) {
+  const AssistController assist{ArbiterParams{}};  // no map: every target reachable
+  DriveHome home({1.0, 0.0}, DriveHomeLimits{0.1, 120.0, 10.0, 600.0});
+  DriveHomeStep step;
+  step.pose = Pose2D{0.0, 0.0, 0.0};
+  step.fresh = true;
+  step.elapsed = 0.2;
+  step.elapsed_wall = 0.05;
+  EXPECT_EQ(home.judge(step, assist), DriveHomeOutcome::kContinue);
+  EXPECT_DOUBLE_EQ(home.status().remaining, 1.0);
+  EXPECT_EQ(home.status().since_fresh_wall, 0.0);
+  DriveHomeStep blind;
+  blind.elapsed = 0.4;
+  blind.elapsed_wall = 9.05;
+  EXPECT_EQ(home.judge(blind, assist), DriveHomeOutcome::kContinue);
+  EXPECT_EQ(home.status().remaining, 1e9);  // no pose: never "reached"
+  EXPECT_DOUBLE_EQ(home.status().since_fresh_wall, 9.0);
+  blind.elapsed_wall = 10.04;
+  EXPECT_EQ(home.judge(blind, assist), DriveHomeOutcome::kContinue);  // 9.99 s since the last usable step
+  DriveHome never({1.0, 0.0}, DriveHomeLimits{0.1, 120.0, 10.0, 600.0});
+  EXPECT_EQ(never.judge(blind, assist), DriveHomeOutcome::kNoSensors);  // never usable: counted from the goal
+  blind.elapsed_wall = 10.1;
+  EXPECT_EQ(home.judge(blind, assist), DriveHomeOutcome::kNoSensors);
+}
+
+TEST(DriveHome, ATargetTheMapHasNoPathToEndsIt) {
+  AssistController assist{ArbiterParams{}};
+  assist.setMap(test::mazeGrid());
+  const DriveHomeLimits lim{0.1, 120.0, 10.0, 600.0};
+  DriveHomeStep step;
+  step.pose = Pose2D{0.0, 0.0, 0.0};
+  step.fresh = true;
+  EXPECT_EQ(DriveHome({2.7, 1.8}, lim).judge(step, assist), DriveHomeOutcome::kContinue);
+  DriveHome walled_in({3.15, 0.9}, lim);  // the router
+  EXPECT_EQ(walled_in.judge(step, assist), DriveHomeOutcome::kNoPath);
+  step.fresh = false;  // without sensors the pose cannot say
+  EXPECT_EQ(walled_in.judge(step, assist), DriveHomeOutcome::kContinue);
+  step.fresh = true;
+  step.preempt_requested = true;  // the other outcomes come first
+  EXPECT_EQ(walled_in.judge(step, assist), DriveHomeOutcome::kPreempted);
+}
+
+TEST(Geometry, ComposeAppliesTheParentsRotationThenItsOffset) {
+  const Pose2D p = compose({1.0, 2.0, M_PI / 2}, {0.5, 0.0, M_PI});
+  EXPECT_NEAR(p.x, 1.0, 1e-12);
+  EXPECT_NEAR(p.y, 2.5, 1e-12);
+  EXPECT_NEAR(p.yaw, -M_PI / 2, 1e-12);  // wrapped into [-pi, pi)
+}

@@ -119,6 +119,37 @@ struct DriveHomeLimits {
   double tolerance = 0.1, timeout = 120.0, no_sensor_abort = 10.0, wall_limit = 600.0;
 };
 
+// A goal's tolerance and timeout (0 or less: the parameter's), with the parameters' no-sensor abort; the wall-time
+// limit is five times the timeout, at least 30 s.
+DriveHomeLimits driveHomeLimits(double tolerance, double timeout, const ArbiterParams& params);
+
 DriveHomeOutcome judgeDriveHome(const DriveHomeStatus& status, const DriveHomeLimits& limits);
+
+// What a drive home knows at one step.
+struct DriveHomeStep {
+  std::optional<Pose2D> pose;  // nothing: unknown
+  bool fresh = false;          // sensors and pose usable
+  bool preempt_requested = false;
+  bool time_jumped = false;   // a scan went back in time since the drive started
+  double elapsed = 0.0;       // s (sim time) since the goal arrived
+  double elapsed_wall = 0.0;  // s (wall)
+};
+
+// One drive home, step by step from the goal's arrival on.
+class DriveHome {
+ public:
+  DriveHome(Point target, DriveHomeLimits limits) : target_(target), limits_(limits) {}
+  // judgeDriveHome on this step; kNoPath where it would go on with fresh sensors but `assist`'s map has no path from
+  // the pose to the target (walled off or outside the map).
+  DriveHomeOutcome judge(const DriveHomeStep& step, const AssistController& assist);
+  // The status of the last step judged.
+  const DriveHomeStatus& status() const { return status_; }
+
+ private:
+  Point target_;
+  DriveHomeLimits limits_;
+  DriveHomeStatus status_;
+  double fresh_at_ = 0.0;  // s (wall, since the goal arrived) when the sensors were last usable
+};
 
 }  // namespace tb_dwa_assist

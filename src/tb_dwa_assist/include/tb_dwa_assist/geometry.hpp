@@ -27,6 +27,13 @@ inline double wrapAngle(double a) {
   return a - M_PI;
 }
 
+// `child`, given relative to `parent`, in the frame `parent` is given in (map -> odom composed with odom -> base).
+inline Pose2D compose(const Pose2D& parent, const Pose2D& child) {
+  return {parent.x + std::cos(parent.yaw) * child.x - std::sin(parent.yaw) * child.y,
+          parent.y + std::sin(parent.yaw) * child.x + std::cos(parent.yaw) * child.y,
+          wrapAngle(parent.yaw + child.yaw)};
+}
+
 inline double distance(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 }  // namespace tb_dwa_assist

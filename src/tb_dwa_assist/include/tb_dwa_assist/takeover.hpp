@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace tb_dwa_assist {
 
@@ -23,6 +24,9 @@ class Takeover {
     bool new_takeover = false;  // the DQN drove the step before
   };
   Decision update(double closest);
+  // Why the DWA drives (ArbiterState.reason): the closest return within the distance, or not yet clear for long
+  // enough to hand back.
+  std::string reason(double closest, const Decision& decision) const;
   void reset();
   bool dwaInCharge() const { return in_charge_; }
   std::uint32_t takeovers() const { return takeovers_; }

@@ -1,0 +1,45 @@
+// The dwa_arbiter node's translations between ROS messages and parameters and the tb_dwa_core types. ROS-side:
+// built into the node, never into tb_dwa_core.
+#pragma once
+
+#include <geometry_msgs/Transform.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/node_handle.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tb_msgs/DwaCandidates.h>
+
+#include <cstdint>
+#include <string>
+
+#include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/params.hpp"
+
+namespace tb_dwa_assist {
+
+// The node's private parameters (nested mappings as "planner/max_v"), checked with validate(); an unknown key or a
+// bad value throws std::invalid_argument naming it.
+ArbiterParams loadParams(const ros::NodeHandle& pnh);
+void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, ArbiterParams& params);
+
+// The occupied cells of a map; a rotated origin throws std::invalid_argument.
+Grid gridOf(const nav_msgs::OccupancyGrid& map, const ArbiterParams& params);
+
+// The scan's ranges and layout, valid while `scan` lives.
+ScanView scanView(const sensor_msgs::LaserScan& scan);
+
+Pose2D poseOf(const geometry_msgs::Transform& t);
+geometry_msgs::Twist twist(const Velocity& v);
+bool finite(const geometry_msgs::Twist& t);
+
+// A takeover's controller as tb_msgs::ArbiterState names it.
+std::uint8_t controllerOf(AssistMode mode);
+
+// The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
+std::string outcomeConstant(DriveHomeOutcome outcome);
+
+// Every scored arc with its terms, planned from `pose` toward `target` over `horizon` s (header left to the caller).
+tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& result,
+                                         double horizon);
+
+}  // namespace tb_dwa_assist

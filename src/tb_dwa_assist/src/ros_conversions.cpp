@@ -1,0 +1,131 @@
+#include "tb_dwa_assist/ros_conversions.hpp"
+
+#include <tb_msgs/ArbiterState.h>
+#include <tb_msgs/DriveHomeAction.h>
+#include <tf2/utils.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tb_dwa_assist {
+
+void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, ArbiterParams& p) {
+  for (auto it = value.begin(); it != value.end(); ++it) {
+    const std::string key = prefix + it->first;
+    XmlRpc::XmlRpcValue v = it->second;
+    switch (v.getType()) {
+      case XmlRpc::XmlRpcValue::TypeStruct:
+        readParams(v, key + "/", p);
+        break;
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        setParam(p, key, bool(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeInt:
+        setParam(p, key, int(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeDouble:
+        setParam(p, key, double(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeString:
+        setParam(p, key, std::string(v));
+        break;
+      default:
+        throw std::invalid_argument("parameter '" + key + "': expected a number, a boolean or a string, got " +
+                                    v.toXml());
+    }
+  }
+}
+
+ArbiterParams loadParams(const ros::NodeHandle& pnh) {
+  ArbiterParams p;
+  XmlRpc::XmlRpcValue all;
+  if (pnh.getParam("", all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) readParams(all, "", p);
+  validate(p);
+  return p;
+}
+
+Grid gridOf(const nav_msgs::OccupancyGrid& m, const ArbiterParams& p) {
+  const auto& o = m.info.origin;
+  if (std::abs(tf2::getYaw(o.orientation)) > 1e-6)
+    throw std::invalid_argument("map: rotated origins are not supported");
+  return Grid::fromOccupancy(static_cast<int>(m.info.width), static_cast<int>(m.info.height), m.info.resolution,
+                             {o.position.x, o.position.y}, m.data, p.occupied_threshold, p.unknown_cells);
+}
+
+ScanView scanView(const sensor_msgs::LaserScan& s) {
+  ScanView v;
+  v.ranges = s.ranges.data();
+  v.count = s.ranges.size();
+  v.angle_min = s.angle_min;
+  v.angle_increment = s.angle_increment;
+  v.range_min = s.range_min;
+  v.range_max = s.range_max;
+  return v;
+}
+
+Pose2D poseOf(const geometry_msgs::Transform& t) { return {t.translation.x, t.translation.y, tf2::getYaw(t.rotation)}; }
+
+geometry_msgs::Twist twist(const Velocity& v) {
+  geometry_msgs::Twist t;
+  t.linear.x = v.v;
+  t.angular.z = v.w;
+  return t;
+}
+
+bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
+
+std::uint8_t controllerOf(AssistMode mode) {
+  switch (mode) {
+    case AssistMode::kRecovery:
+      return tb_msgs::ArbiterState::RECOVERY;
+    case AssistMode::kRotate:
+      return tb_msgs::ArbiterState::ROTATE;
+    case AssistMode::kPlan:
+      break;
+  }
+  return tb_msgs::ArbiterState::DWA;
+}
+
+std::string outcomeConstant(DriveHomeOutcome o) {
+  using R = tb_msgs::DriveHomeResult;
+  switch (o) {
+    case DriveHomeOutcome::kReached:
+      return R::REACHED;
+    case DriveHomeOutcome::kPreempted:
+      return R::PREEMPTED;
+    case DriveHomeOutcome::kTimeJump:
+      return R::TIME_JUMP;
+    case DriveHomeOutcome::kNoSensors:
+      return R::NO_SENSORS;
+    case DriveHomeOutcome::kTimeout:
+      return R::TIMEOUT;
+    case DriveHomeOutcome::kNoPath:
+      return R::NO_PATH;
+    case DriveHomeOutcome::kContinue:
+      break;
+  }
+  return "";
+}
+
+tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& r, double horizon) {
+  tb_msgs::DwaCandidates msg;
+  msg.start.x = pose.x;
+  msg.start.y = pose.y;
+  msg.start.theta = pose.yaw;
+  msg.horizon = static_cast<float>(horizon);
+  for (const auto& c : r.candidates) {
+    msg.v.push_back(static_cast<float>(c.vel.v));
+    msg.w.push_back(static_cast<float>(c.vel.w));
+    msg.admissible.push_back(c.admissible);
+    msg.heading.push_back(static_cast<float>(c.heading));
+    msg.clearance.push_back(static_cast<float>(c.clearance));
+    msg.velocity.push_back(static_cast<float>(c.velocity));
+    msg.score.push_back(static_cast<float>(c.score));
+  }
+  msg.best = r.found ? r.best : -1;
+  msg.target.x = target.x;
+  msg.target.y = target.y;
+  return msg;
+}
+
+}  // namespace tb_dwa_assist
