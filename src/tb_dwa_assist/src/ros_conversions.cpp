@@ -9,6 +9,8 @@
 
 namespace tb_dwa_assist {
 
+namespace {
+
 void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, ArbiterParams& p) {
   for (auto it = value.begin(); it != value.end(); ++it) {
     const std::string key = prefix + it->first;
@@ -35,6 +37,8 @@ void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, Arb
     }
   }
 }
+
+}  // namespace
 
 ArbiterParams loadParams(const ros::NodeHandle& pnh) {
   ArbiterParams p;

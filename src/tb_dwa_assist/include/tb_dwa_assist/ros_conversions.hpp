@@ -20,7 +20,6 @@ namespace tb_dwa_assist {
 // The node's private parameters (nested mappings as "planner/max_v"), checked with validate(); an unknown key or a
 // bad value throws std::invalid_argument naming it.
 ArbiterParams loadParams(const ros::NodeHandle& pnh);
-void readParams(const XmlRpc::XmlRpcValue& value, const std::string& prefix, ArbiterParams& params);
 
 // The occupied cells of a map; a rotated origin throws std::invalid_argument.
 Grid gridOf(const nav_msgs::OccupancyGrid& map, const ArbiterParams& params);
