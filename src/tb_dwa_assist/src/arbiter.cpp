@@ -90,7 +90,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
   if (in.now < recovery_until_) {  // keep moving out, or turning toward free space, for a while once stuck
     out.mode = AssistMode::kRecovery;
     // Re-choosing the way out every step swings between ways that undo each other (ahead-left, back-right).
-    const bool keep = escape_ && !deepens(pose, field, c.footprint, *escape_, c.period, c.dt);
+    const bool keep = escape_ && !deepens(simulateArc(pose, *escape_, c.period, c.dt), field, c.footprint);
     out.cmd = keep ? *escape_ : safeTurn(pose, field, recovery_w_);
     return out;
   }

@@ -14,6 +14,14 @@ bool StuckDetector::update(double t, double d) {
   return t - since_ >= window_;
 }
 
+bool deepens(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint) {
+  const double floor = gapAt(traj.start, field, footprint) - field.resolution();
+  for (const auto& p : traj.poses) {
+    if (gapAt(p, field, footprint) < floor) return true;
+  }
+  return false;
+}
+
 std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
                                       double speed, double duration, double dt, double below) {
   const double start_gap = gapAt(pose, field, footprint);
@@ -23,22 +31,10 @@ std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& f
   // never read a cell deeper than the start, and end farther out.
   if (outwardCosine(pose, back, field, footprint) < 0.2) return std::nullopt;
   const Trajectory traj = simulateArc(pose, back, duration, dt);
-  double end_gap = start_gap;
-  for (const auto& p : traj.poses) {
-    end_gap = gapAt(p, field, footprint);
-    if (end_gap < start_gap - field.resolution()) return std::nullopt;
-  }
+  if (deepens(traj, field, footprint)) return std::nullopt;
+  const double end_gap = traj.poses.empty() ? start_gap : gapAt(traj.poses.back(), field, footprint);
   if (end_gap <= start_gap + 1e-9) return std::nullopt;
   return back;
-}
-
-bool deepens(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint, const Velocity& vel,
-             double duration, double dt) {
-  const double floor = gapAt(pose, field, footprint) - field.resolution();
-  for (const auto& p : simulateArc(pose, vel, duration, dt).poses) {
-    if (gapAt(p, field, footprint) < floor) return true;
-  }
-  return false;
 }
 
 std::optional<Velocity> escapeCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
@@ -51,7 +47,7 @@ std::optional<Velocity> escapeCommand(const Pose2D& pose, const ObstacleField& f
       if (v == 0.0 && turn == 0.0) continue;
       const Velocity vel{v, turn};
       const Trajectory traj = simulateArc(pose, vel, duration, dt);
-      if (traj.poses.empty() || deepens(pose, field, footprint, vel, duration, dt)) continue;
+      if (traj.poses.empty() || deepens(traj, field, footprint)) continue;
       const double end_gap = gapAt(traj.poses.back(), field, footprint);
       if (end_gap > best_gap) {
         best_gap = end_gap;

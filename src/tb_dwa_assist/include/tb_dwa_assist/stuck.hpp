@@ -37,9 +37,8 @@ std::optional<Velocity> backUpCommand(const Pose2D& pose, const ObstacleField& f
 std::optional<Velocity> escapeCommand(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint,
                                       double speed, double w, double duration, double dt);
 
-// Whether `vel` held for `duration` reads the gap more than a field cell below the start's anywhere on the way.
-bool deepens(const Pose2D& pose, const ObstacleField& field, const Footprint& footprint, const Velocity& vel,
-             double duration, double dt);
+// Whether the trajectory reads the gap more than a field cell below its start's anywhere on the way.
+bool deepens(const Trajectory& traj, const ObstacleField& field, const Footprint& footprint);
 
 // Turn in place toward the freest direction (largest scan range), at `w` rad/s.
 Velocity recoveryCommand(const double* ranges, int n, double angle_min, double angle_increment, double w);
