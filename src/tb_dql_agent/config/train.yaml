@@ -21,6 +21,7 @@ learner:
   assisted_replay: executed  # DWA-driven steps: executed (the action the command matches) | skip | dqn
   assisted_tolerance_v: 0.05 # m/s: executed, |v - 0.15| within this ...
   assisted_tolerance_w: 0.25 # rad/s: ... and |w - the action's turn rate| within this, else not stored
+  takeover_penalty: 0.0      # off the reward of the DQN step after which the DWA took over (0: the paper)
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd

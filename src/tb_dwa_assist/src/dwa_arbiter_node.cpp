@@ -329,6 +329,8 @@ class Arbiter {
     }
     const ros::WallTime wall_start = ros::WallTime::now();
     tb::DriveHome home(target, tb::driveHomeLimits(goal->tolerance, goal->timeout, p_));
+    bool started = false;             // result.start holds the first pose known
+    std::string controller = "none";  // what drove the last command
     while (ros::ok()) {
       std::string why;
       const std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
@@ -345,13 +347,20 @@ class Arbiter {
                       (ros::WallTime::now() - wall_start).toSec()},
                      assist_);
       result.distance = home.status().remaining;
-      if (outcome == tb::DriveHomeOutcome::kNoPath)
-        ROS_WARN("dwa_arbiter: drive home: no path to (%.2f, %.2f)", target.x, target.y);
+      if (pose && !started) {
+        result.start = tb::pose2D(*pose);
+        started = true;
+      }
       if (outcome != tb::DriveHomeOutcome::kContinue) {
         publish(out, state);  // stop
         lock.unlock();
         result.success = outcome == tb::DriveHomeOutcome::kReached;
         result.outcome = tb::outcomeConstant(outcome);
+        result.controller = controller;
+        if (!result.success && outcome != tb::DriveHomeOutcome::kPreempted)
+          ROS_WARN("dwa_arbiter: drive home to (%.2f, %.2f) failed (%s) from (%.2f, %.2f, %.2f rad), %.2f m left, %s",
+                   target.x, target.y, result.outcome.c_str(), result.start.x, result.start.y, result.start.theta,
+                   result.distance, controller.c_str());
         if (outcome == tb::DriveHomeOutcome::kPreempted)
           action_->setPreempted(result);
         else if (result.success)
@@ -367,6 +376,7 @@ class Arbiter {
       } else {
         state.reason = why;
       }
+      controller = state.reason;
       const ros::Time last_scan = scan_ ? scan_->header.stamp : ros::Time();
       publish(out, state);
       if (!fresh) {

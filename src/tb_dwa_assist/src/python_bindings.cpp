@@ -217,17 +217,30 @@ PYBIND11_MODULE(_core, m) {
           py::arg("drive_home") = false,
           "The DWA side's command: {v, w, mode (plan | recovery | rotate), steered, no_path, arcs, best}.");
 
-  m.def(
-      "judge_drive_home",
-      [](bool preempt_requested, bool time_jumped, bool fresh, double remaining, double since_fresh_wall,
-         double elapsed, double elapsed_wall, double tolerance, double timeout, double no_sensor_abort,
-         double wall_limit) {
-        tb::DriveHomeStatus s{preempt_requested, time_jumped, fresh,       remaining,
-                              since_fresh_wall,  elapsed,     elapsed_wall};
-        return std::string(tb::outcomeName(tb::judgeDriveHome(s, {tolerance, timeout, no_sensor_abort, wall_limit})));
-      },
-      py::kw_only(), py::arg("preempt_requested") = false, py::arg("time_jumped") = false, py::arg("fresh"),
-      py::arg("remaining"), py::arg("since_fresh_wall") = 0.0, py::arg("elapsed"), py::arg("elapsed_wall") = 0.0,
-      py::arg("tolerance"), py::arg("timeout"), py::arg("no_sensor_abort") = 10.0, py::arg("wall_limit") = 600.0,
-      "'' while the drive goes on, else its outcome (reached, timeout, no_sensors, preempted, time_jump).");
+  py::class_<tb::DriveHome>(m, "DriveHome")
+      .def(py::init([](std::tuple<double, double> target, const tb::ArbiterParams& params, double tolerance,
+                       double timeout) {
+             return tb::DriveHome(point("target", target), tb::driveHomeLimits(tolerance, timeout, params));
+           }),
+           py::arg("target"), py::arg("params"), py::arg("tolerance") = 0.0, py::arg("timeout") = 0.0,
+           "One drive home to `target` (map frame); tolerance and timeout 0: the parameters' (home_tolerance, "
+           "home_timeout).")
+      .def(
+          "judge",
+          [](tb::DriveHome& h, std::tuple<double, double, double> robot, double elapsed,
+             const tb::AssistController& assist, bool fresh, double elapsed_wall) {
+            tb::DriveHomeStep step;
+            step.pose = pose("pose", robot);
+            step.fresh = fresh;
+            finite("elapsed", elapsed);
+            finite("elapsed_wall", elapsed_wall);
+            step.elapsed = elapsed;
+            step.elapsed_wall = elapsed_wall;
+            return std::string(tb::outcomeName(h.judge(step, assist)));
+          },
+          py::arg("pose"), py::arg("elapsed"), py::arg("assist"), py::arg("fresh") = true,
+          py::arg("elapsed_wall") = 0.0,
+          "'' while the drive goes on, else its outcome (reached, timeout, no_sensors, no_path, ...), as the node's "
+          "drive_home action judges each step; `elapsed` in s of sim time since the goal arrived.")
+      .def_property_readonly("remaining", [](const tb::DriveHome& h) { return h.status().remaining; });
 }

@@ -69,6 +69,14 @@ ScanView scanView(const sensor_msgs::LaserScan& s) {
 
 Pose2D poseOf(const geometry_msgs::Transform& t) { return {t.translation.x, t.translation.y, tf2::getYaw(t.rotation)}; }
 
+geometry_msgs::Pose2D pose2D(const Pose2D& p) {
+  geometry_msgs::Pose2D out;
+  out.x = p.x;
+  out.y = p.y;
+  out.theta = p.yaw;
+  return out;
+}
+
 geometry_msgs::Twist twist(const Velocity& v) {
   geometry_msgs::Twist t;
   t.linear.x = v.v;

@@ -6,7 +6,7 @@ Per step, as dwa_arbiter's command callback: the takeover rule sees the scan the
 the step), the controller gets the pose at that scan (odometry through its quaternion, composed with the latest
 map -> odom), the velocity of the same odometry and that scan's stamp as time, and steers for the goal (in the map
 frame) or, before the first goal, a point 1 m ahead. Per reset, as the drive_home action and the agent's
-DriveHomeReset: one stop step, then one judged command per scan until judge_drive_home ends it, one more stop; on
+DriveHomeReset: one stop step, then one judged command per scan until DriveHome.judge ends it, one more stop; on
 success one still step through the arbiter, otherwise the simulator's reset (a teleport) is the fallback."""
 
 from __future__ import annotations
@@ -296,25 +296,12 @@ class AssistEnv:
         start_ns = self.sim.time_ns  # the goal arrives at the clock of the episode's last scan
         start = self._arbiter_pose()
         target = self.home.target
-        p = self.params
         self.assist.reset()
+        home = dwa.DriveHome(target, self.params)  # the goal's tolerance and timeout are 0: the parameters'
         contacts = int(self._drive(0.0, 0.0))  # a stop, so the drive decides on a scan taken after the goal arrived
         steps, mode = 1, "plan"
         while True:
-            x, y, _ = self._arbiter_pose()
-            remaining = math.hypot(target[0] - x, target[1] - y)
-            elapsed = ros_seconds(self.sim.time_ns - start_ns)
-            outcome = dwa.judge_drive_home(
-                fresh=True,
-                remaining=remaining,
-                elapsed=elapsed,
-                tolerance=p.home_tolerance,
-                timeout=p.home_timeout,
-                no_sensor_abort=p.no_sensor_abort,
-                wall_limit=max(30.0, p.home_timeout * 5),
-            )
-            if not outcome and self.assist.has_map and not self.assist.reachable((x, y), target):
-                outcome = "no_path"
+            outcome = home.judge(self._arbiter_pose(), ros_seconds(self.sim.time_ns - start_ns), self.assist)
             if outcome:
                 contacts += self._drive(0.0, 0.0)  # the action stops the robot as it ends
                 return outcome, mode, start, steps + 1, contacts

@@ -246,6 +246,26 @@ def test_assisted_transitions_pair_the_credited_action_with_its_reward(make_trai
     assert stored == [s for s in scored if s[0] is not None]
 
 
+@pytest.mark.parametrize("penalty", [0.0, 30.0])
+def test_the_dqn_step_the_dwa_took_over_after_pays_the_takeover_penalty(make_trainer, penalty):
+    trainer = make_trainer(run={"episodes": 1}, learner={"takeover_penalty": penalty})
+    # The DWA takes over at steps 3 (to 4) and 8, with arcs the learner credits to the slow right turn.
+    relabel_as_assisted(trainer, {k: (0.139, -0.8) for k in (3, 4, 8)})
+    scored = record_calls(trainer.task, "step", lambda args, out: out[1].reward)
+    stored = record_calls(trainer.replay, "add", lambda args, _: args[2])
+    m = trainer.run_episode()
+    assert m.steps > 8 and m.takeovers == 2
+    # Every step is stored once, in order; only steps 2 and 7, after which the DWA took over, pay.
+    expected = [r - (penalty if k in (2, 7) else 0.0) for k, r in enumerate(scored, start=1)]
+    assert stored == pytest.approx(expected)
+    assert m.episode_return == pytest.approx(sum(expected))
+
+
+def test_a_negative_takeover_penalty_is_a_clear_error():
+    with pytest.raises(ConfigError, match=r"learner.takeover_penalty': expected >= 0"):
+        load_config(default_config_path(), {"learner": {"takeover_penalty": -1.0}})
+
+
 def test_takeovers_and_goals_reached_on_assisted_steps_are_counted(make_trainer, tmp_path):
     # A goal tolerance wider than the arena: every step reaches its goal.
     trainer = make_trainer(run={"episodes": 1}, task={"goal_tolerance": 10.0})

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 from tb_dql_agent.actions import ANGULAR, LINEAR, N_ACTIONS
 from tb_dql_agent.config import ASSISTED_REPLAY, LearnerConfig
@@ -50,3 +51,41 @@ class AssistedCredit:
         if self.mode == "skip":
             return None
         return matching_action(executed, self.tol_v, self.tol_w)
+
+
+class Replay(Protocol):
+    def add(self, obs, action, reward, next_obs, terminal, continues) -> None: ...
+
+
+class TakeoverPenalty:
+    """learner.takeover_penalty: taken off the reward of the DQN's step after which the DWA took over, an intervention
+    cost, so the DQN learns to stay out of what the arbiter otherwise always rescues it from (docs/method.md). Only the
+    next step says whether the DWA took over, so with a penalty each transition is stored one step late; with 0 (the
+    paper) it is stored at once, as before."""
+
+    def __init__(self, penalty: float, replay: Replay):
+        if not (math.isfinite(penalty) and penalty >= 0):
+            raise ValueError(f"takeover_penalty: expected a finite number >= 0, got {penalty}")
+        self.penalty, self.replay = penalty, replay
+        self._held: list | None = None
+
+    def store(self, *transition) -> None:
+        """The replay buffer's add(obs, action, reward, next_obs, terminal, continues), held a step if penalizing."""
+        if self.penalty == 0.0:
+            self.replay.add(*transition)
+            return
+        self.flush()
+        self._held = list(transition)
+
+    def taken_over(self) -> float:
+        """The step that just ran was the DWA's first: the held transition (the DQN's step into the takeover
+        distance) pays the penalty. Returns what was taken off."""
+        if self._held is None or self.penalty == 0.0:
+            return 0.0
+        self._held[2] -= self.penalty
+        return self.penalty
+
+    def flush(self) -> None:
+        if self._held is not None:
+            self.replay.add(*self._held)
+            self._held = None

@@ -55,6 +55,8 @@ class LearnerConfig:
     # `executed`: how far the DWA's (v, w) may be from an action's (0.15 m/s, ANGULAR[k]) to be credited to it
     assisted_tolerance_v: float = field(default=0.05, metadata=constraint(non_negative, ">= 0 (m/s)"))
     assisted_tolerance_w: float = field(default=0.25, metadata=constraint(non_negative, ">= 0 (rad/s)"))
+    # Taken off the reward of the DQN's step after which the DWA took over (0: the paper, no cost)
+    takeover_penalty: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
     double_dqn: bool = False
     dueling: bool = False
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd

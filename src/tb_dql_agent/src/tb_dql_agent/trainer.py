@@ -13,7 +13,7 @@ import torch
 
 from tb_dql_agent.actions import N_ACTIONS
 from tb_dql_agent.agent import DQNAgent
-from tb_dql_agent.assisted import AssistedCredit
+from tb_dql_agent.assisted import AssistedCredit, TakeoverPenalty
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from tb_dql_agent.config import ExplorationConfig, TrainConfig
 from tb_dql_agent.env import Env, EpisodeInterruptedError
@@ -73,6 +73,7 @@ class Trainer:
         self.goal_rate = GoalRate(ex.goal_rate, ex.goal_rate_window)
         self.timeout_terminal = config.learner.robotis  # ROBOTIS stores a timeout as a terminal transition
         self.credit = AssistedCredit.from_config(config.learner)
+        self.takeover_penalty = TakeoverPenalty(config.learner.takeover_penalty, self.replay)
         self.metrics: list[EpisodeMetrics] = []
         self.total_goals = 0
         self.goals_assigned = 0
@@ -136,18 +137,21 @@ class Trainer:
                 assisted_goals += step.assisted
                 assigned += 1
                 self.env.set_goal(self.task.current_goal())
+            taken_over = step.assisted and not was_assisted
             if step.assisted:
                 assisted += 1
-                takeovers += not was_assisted
+                takeovers += taken_over
             was_assisted = step.assisted
             if self.learn:
+                if taken_over:
+                    episode_return -= self.takeover_penalty.taken_over()
                 if credited is None:
                     continues = False  # the skipped step breaks the chain of shared observations
                 else:
                     # A timeout truncates the episode, it is not a terminal state: keep bootstrapping from s'
                     # (unless ROBOTIS's learner is asked for).
                     terminal = outcome.collision or (self.timeout_terminal and outcome.timeout)
-                    self.replay.add(obs, credited, reward, next_obs, terminal, continues)
+                    self.takeover_penalty.store(obs, credited, reward, next_obs, terminal, continues)
                     continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
                     loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
@@ -158,6 +162,7 @@ class Trainer:
             if self.stop_requested:
                 return None
         if self.learn:
+            self.takeover_penalty.flush()
             self.agent.end_episode()
         self.total_goals += goals
         self.goals_assigned += assigned

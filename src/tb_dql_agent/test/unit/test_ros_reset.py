@@ -1,15 +1,15 @@
 """The reset strategies against a fake service and a fake drive_home client: what each sends, the stamp the next
 episode's first scan must be newer than, and the fallbacks."""
 
-from types import SimpleNamespace
-
 import pytest
 import rospy
+from geometry_msgs.msg import Pose2D
 from ros_fakes import odom, scan, stamp
 
 from tb_dql_agent.env import EpisodeInterruptedError
 from tb_dql_agent.ros.reset import DriveHomeReset, NoReset, ServiceReset
 from tb_dql_agent.ros.sync import StreamSync
+from tb_msgs.msg import DriveHomeResult
 
 
 class FakeService:
@@ -30,7 +30,9 @@ class FakeService:
 class FakeDrive:
     def __init__(self, up: bool = True, success: bool | None = True, outcome: str = "reached"):
         self.up, self.sent, self.cancelled = up, [], False
-        self._result = None if success is None else SimpleNamespace(success=success, outcome=outcome)
+        self._result = None
+        if success is not None:
+            self._result = DriveHomeResult(success, outcome, 1.25, Pose2D(2.6, 1.9, -1.5708), "stuck")
 
     def server_up(self) -> bool:
         return self.up
@@ -96,6 +98,15 @@ def test_a_failed_drive_falls_back_to_the_service(streams):
     reset(streams, lambda: still.append(1))
     assert service.calls == 1 and still == []
     assert reset.report() == {"drive_home": 1, "failed": 1, "fallback": True}
+
+
+def test_a_failed_drive_is_logged_with_where_it_started_and_what_drove(streams, monkeypatch):
+    warned = []
+    monkeypatch.setattr(rospy, "logwarn", warned.append)
+    DriveHomeReset(FakeDrive(success=False, outcome="timeout"), (0.0, 0.0))(streams, lambda: None)
+    assert warned == [
+        "drive home failed (timeout from (2.60, 1.90, -1.57 rad), 1.25 m left, controller stuck); starting here"
+    ]
 
 
 def test_without_a_service_a_failed_drive_starts_the_episode_where_the_robot_is(streams):

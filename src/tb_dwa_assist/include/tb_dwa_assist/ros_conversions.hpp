@@ -2,6 +2,7 @@
 // built into the node, never into tb_dwa_core.
 #pragma once
 
+#include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -28,6 +29,7 @@ Grid gridOf(const nav_msgs::OccupancyGrid& map, const ArbiterParams& params);
 ScanView scanView(const sensor_msgs::LaserScan& scan);
 
 Pose2D poseOf(const geometry_msgs::Transform& t);
+geometry_msgs::Pose2D pose2D(const Pose2D& p);
 geometry_msgs::Twist twist(const Velocity& v);
 bool finite(const geometry_msgs::Twist& t);
 

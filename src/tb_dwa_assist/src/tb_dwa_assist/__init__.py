@@ -3,10 +3,10 @@
 from tb_dwa_assist._core import (
     ArbiterParams,
     AssistController,
+    DriveHome,
     Takeover,
     closest_return,
-    judge_drive_home,
     param_names,
 )
 
-__all__ = ["ArbiterParams", "AssistController", "Takeover", "closest_return", "judge_drive_home", "param_names"]
+__all__ = ["ArbiterParams", "AssistController", "DriveHome", "Takeover", "closest_return", "param_names"]

@@ -39,9 +39,15 @@ class TestDriveHome(unittest.TestCase):
             rospy.init_node("test_drive_home")
         client = actionlib.SimpleActionClient("drive_home", DriveHomeAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(30.0)))
+        truth = rospy.wait_for_message("/stage_sim/ground_truth", Odometry, timeout=10.0).pose.pose.position
         client.send_goal(DriveHomeGoal(target=Pose2D(9.0, 9.0, 0.0), tolerance=0.1, timeout=30.0))
         self.assertTrue(self._wait(client), "no result")
-        self.assertEqual(self._result(client).outcome, DriveHomeResult.NO_PATH)
+        result = self._result(client)
+        self.assertEqual(result.outcome, DriveHomeResult.NO_PATH)
+        # The failure says where the drive started (the robot has not moved) and what was driving.
+        start = result.start
+        self.assertLess(math.hypot(start.x - truth.x, start.y - truth.y), 0.1, f"start {start} vs truth {truth}")
+        self.assertTrue(result.controller, "no controller in the result")
 
     def _result(self, client):
         """The status topic can report the end before the result message has arrived (two topics)."""

@@ -89,10 +89,21 @@ def test_a_map_gives_global_paths():
 
 
 def test_drive_home_outcomes():
-    limits = {"tolerance": 0.1, "timeout": 120.0}
-    assert dwa.judge_drive_home(fresh=True, remaining=0.5, elapsed=3.0, **limits) == ""
-    assert dwa.judge_drive_home(fresh=True, remaining=0.05, elapsed=3.0, **limits) == "reached"
-    assert dwa.judge_drive_home(fresh=True, remaining=0.5, elapsed=121.0, **limits) == "timeout"
+    grid = np.zeros((40, 60), dtype=np.int8)
+    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
+    c = dwa.AssistController(dwa.ArbiterParams())
+    c.set_map(grid, 0.05, (0.0, 0.0))
+    home = dwa.DriveHome((0.5, 1.0), dwa.ArbiterParams(), tolerance=0.1, timeout=120.0)
+    assert home.judge((1.0, 1.0, 0.0), 3.0, c) == "" and home.remaining == pytest.approx(0.5)
+    assert home.judge((0.55, 1.0, 0.0), 3.0, c) == "reached"
+    assert home.judge((1.0, 1.0, 0.0), 121.0, c) == "timeout"
+    assert home.judge((2.5, 1.0, 0.0), 3.0, c) == "no_path"  # beyond the wall
+    assert home.judge((1.0, 1.0, 0.0), 3.0, c, fresh=False, elapsed_wall=11.0) == "no_sensors"
+    with pytest.raises(ValueError, match="pose"):
+        home.judge((math.nan, 1.0, 0.0), 3.0, c)
+    defaults = dwa.DriveHome((0.5, 1.0), dwa.ArbiterParams())  # the parameters' tolerance and timeout
+    assert defaults.judge((1.0, 1.0, 0.0), dwa.ArbiterParams().home_timeout - 1.0, c) == ""
+    assert defaults.judge((1.0, 1.0, 0.0), dwa.ArbiterParams().home_timeout + 1.0, c) == "timeout"
 
 
 @pytest.mark.parametrize(

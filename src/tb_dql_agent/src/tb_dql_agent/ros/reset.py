@@ -82,6 +82,17 @@ class ServiceReset(Reset):
         return stamp
 
 
+def describe_failure(result) -> str:
+    """A failed drive_home result as the log line reads it: outcome, start pose, what was left, what drove."""
+    if result is None:
+        return "no result"
+    start = result.start
+    return (
+        f"{result.outcome} from ({start.x:.2f}, {start.y:.2f}, {start.theta:.2f} rad), "
+        f"{result.distance:.2f} m left, controller {result.controller or 'unknown'}"
+    )
+
+
 class DriveHomeReset(Reset):
     def __init__(
         self,
@@ -141,8 +152,9 @@ class DriveHomeReset(Reset):
         if result is not None and result.success:
             return True
         self.failures += 1
-        outcome = result.outcome if result is not None else "no result"
-        rospy.logwarn(f"drive home failed ({outcome}); " + ("teleporting" if self.fallback else "starting here"))
+        rospy.logwarn(
+            f"drive home failed ({describe_failure(result)}); " + ("teleporting" if self.fallback else "starting here")
+        )
         return False
 
     def report(self) -> dict | None:
