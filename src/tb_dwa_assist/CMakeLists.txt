@@ -23,7 +23,7 @@ target_include_directories(tb_dwa_core PUBLIC include)
 target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # The node and its message and parameter translations: ROS-side, kept out of the core.
-add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp)
+add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/tf_poses.cpp)
 target_include_directories(dwa_arbiter PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(dwa_arbiter tb_dwa_core ${catkin_LIBRARIES})
 add_dependencies(dwa_arbiter ${catkin_EXPORTED_TARGETS})

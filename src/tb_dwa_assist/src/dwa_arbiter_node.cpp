@@ -7,9 +7,7 @@
 #include <ros/ros.h>
 #include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DriveHomeAction.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_msgs/TFMessage.h>
-#include <tf2_ros/transform_listener.h>
 
 #include <atomic>
 #include <cmath>
@@ -24,6 +22,7 @@
 #include "tb_dwa_assist/params.hpp"
 #include "tb_dwa_assist/ros_conversions.hpp"
 #include "tb_dwa_assist/stamps.hpp"
+#include "tb_dwa_assist/tf_poses.hpp"
 
 namespace tb = tb_dwa_assist;
 
@@ -32,7 +31,7 @@ class Arbiter {
   Arbiter(ros::NodeHandle& nh, const tb::ArbiterParams& params)
       : nh_(nh),
         p_(params),
-        tf_listener_(tf_buffer_),
+        poses_({params.map_frame, params.odom_frame, params.base_frame, params.sensor_timeout}),
         takeover_(params.takeover_distance, params.hand_back),
         assist_(params) {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
@@ -133,9 +132,7 @@ class Arbiter {
   void onGoal(const geometry_msgs::PoseStampedConstPtr& g) {
     geometry_msgs::PoseStamped in_map;
     try {
-      geometry_msgs::PoseStamped at_latest = *g;
-      if (!canTransformSoon(p_.map_frame, g->header.frame_id, g->header.stamp)) at_latest.header.stamp = ros::Time(0);
-      in_map = tf_buffer_.transform(at_latest, p_.map_frame);
+      in_map = poses_.inMap(*g);
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: /goal in '%s' not usable in '%s': %s", g->header.frame_id.c_str(),
                         p_.map_frame.c_str(), e.what());
@@ -160,7 +157,7 @@ class Arbiter {
     state.dqn_cmd = dqn;
     geometry_msgs::Twist out;
     std::string why;
-    std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
+    std::optional<tb::Pose2D> pose = poses_.robotPose(&why, scanStamp());
     std::lock_guard<std::mutex> lock(mutex_);
     if (driving_home_) return;  // drive-home started while this command waited
     if (scan_) used_scan_ = scan_->header.stamp;
@@ -190,8 +187,7 @@ class Arbiter {
     publish(out, state);
   }
 
-  // --- helpers: called with mutex_ held, except scanStamp(), robotPose() and canTransformSoon(), which must be
-  // called without it ---------------------------------------------------------------------------------------------
+  // --- helpers: called with mutex_ held, except scanStamp(), which must be called without it ----------------------
   tb::ScanView scanView() const { return scan_ ? tb::scanView(*scan_) : tb::ScanView{}; }
 
   tb::AssistCommand assist(const tb::Pose2D& pose, tb::Point target, bool has_goal, bool drive_home) {
@@ -235,44 +231,6 @@ class Arbiter {
   ros::Time scanStamp() {
     std::lock_guard<std::mutex> lock(mutex_);
     return scan_ ? scan_->header.stamp : ros::Time(0);
-  }
-
-  // Wall-time polling for up to 0.1 s: in lockstep sim time stands still, so tf's own timeout would never expire.
-  bool canTransformSoon(const std::string& target, const std::string& source, const ros::Time& at) {
-    for (int i = 0; i < 20 && !tf_buffer_.canTransform(target, source, at); ++i) ros::WallDuration(0.005).sleep();
-    return tf_buffer_.canTransform(target, source, at);
-  }
-
-  // The robot in the map frame at `at` (the scan's time): odom -> base at that time composed with the latest
-  // map -> odom. SLAM's correction only changes at its updates (GMapping holds it between them), so waiting for a
-  // map -> odom dated after the scan would only add latency. Without an odom frame, map -> base itself.
-  std::optional<tb::Pose2D> robotPose(std::string* why, ros::Time at = ros::Time(0)) {
-    const bool odom = tf_buffer_._frameExists(p_.odom_frame);
-    const std::optional<tb::Pose2D> base = freshPose(odom ? p_.odom_frame : p_.map_frame, at, why);
-    if (!base || !odom) return base;
-    try {
-      return tb::compose(tb::poseOf(tf_buffer_.lookupTransform(p_.map_frame, p_.odom_frame, ros::Time(0)).transform),
-                         *base);
-    } catch (const tf2::TransformException& e) {
-      *why = std::string("tf: ") + e.what();
-      return std::nullopt;
-    }
-  }
-
-  // base_frame in `frame` at `at` if it comes soon, else the latest; nothing if that is older than sensor_timeout.
-  std::optional<tb::Pose2D> freshPose(const std::string& frame, ros::Time at, std::string* why) {
-    try {
-      if (!at.isZero() && !canTransformSoon(frame, p_.base_frame, at)) at = ros::Time(0);
-      const auto t = tf_buffer_.lookupTransform(frame, p_.base_frame, at);
-      if ((ros::Time::now() - t.header.stamp).toSec() > p_.sensor_timeout && !t.header.stamp.isZero()) {
-        *why = "tf " + frame + " -> " + p_.base_frame + " older than " + std::to_string(p_.sensor_timeout) + " s";
-        return std::nullopt;
-      }
-      return tb::poseOf(t.transform);
-    } catch (const tf2::TransformException& e) {
-      *why = std::string("tf: ") + e.what();
-      return std::nullopt;
-    }
   }
 
   tb::Point aheadOf(const tb::Pose2D& p) const { return {p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)}; }
@@ -333,7 +291,7 @@ class Arbiter {
     std::string controller = "none";  // what drove the last command
     while (ros::ok()) {
       std::string why;
-      const std::optional<tb::Pose2D> pose = robotPose(&why, scanStamp());
+      const std::optional<tb::Pose2D> pose = poses_.robotPose(&why, scanStamp());
       std::unique_lock<std::mutex> lock(mutex_);
       if (scan_) used_scan_ = scan_->header.stamp;
       tb_msgs::ArbiterState state;
@@ -397,8 +355,7 @@ class Arbiter {
 
   ros::NodeHandle nh_;
   const tb::ArbiterParams p_;
-  tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
+  tb::TfPoses poses_;
   std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
   ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
