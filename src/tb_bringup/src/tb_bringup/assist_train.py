@@ -124,6 +124,34 @@ def write_records(env: AssistEnv, out: Path) -> None:
     (out / "resets.json").write_text(json.dumps(report) + "\n")
 
 
+# Where a greedy checkpoint also runs behind the arbiter: the paper's takeover distance, for either arm's checkpoint.
+EVAL_TAKEOVER = 0.17
+# file -> the arbiter's takeover distance while the final checkpoint plays greedily (0: off, driving home only)
+EVALUATIONS = {"eval.csv": 0.0, "eval_assisted.csv": EVAL_TAKEOVER}
+
+
+def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
+    """run.eval_episodes greedy (epsilon 0) episodes of out/checkpoint.pt per EVALUATIONS entry not yet written:
+    once on its own and once behind the arbiter, so a better DQN and a better driver can be told apart. Returns
+    simulator steps and wall seconds."""
+    import time
+
+    steps, started = 0, time.monotonic()
+    if run.eval_episodes <= 0:
+        return steps, 0.0
+    for name, takeover in EVALUATIONS.items():
+        if (out / name).exists():
+            continue
+        greedy = build(run, episodes=run.eval_episodes, learn=False, takeover=takeover)
+        greedy.load_state_dict(load_checkpoint(out / "checkpoint.pt"), str(out / "checkpoint.pt"), resume=False)
+        for _ in range(run.eval_episodes):
+            greedy.run_episode(epsilon=0.0)
+        write_metrics_csv(greedy.metrics, out / name)
+        assert isinstance(greedy.env, AssistEnv)
+        steps += greedy.env.sim_steps
+    return steps, time.monotonic() - started
+
+
 def run_one(run: AssistRun, out: Path) -> dict:
     """Train, then evaluate greedily; returns the run's wall times and step counts."""
     import time
@@ -141,18 +169,7 @@ def run_one(run: AssistRun, out: Path) -> dict:
     env = trainer.env
     assert isinstance(env, AssistEnv)
     write_records(env, out)
-    evaluated = 0
-    eval_wall = 0.0
-    if run.eval_episodes > 0:
-        started = time.monotonic()
-        greedy = build(run, episodes=run.eval_episodes, learn=False, takeover=0.0)
-        greedy.load_state_dict(load_checkpoint(out / "checkpoint.pt"), str(out / "checkpoint.pt"), resume=False)
-        for _ in range(run.eval_episodes):
-            greedy.run_episode(epsilon=0.0)
-        write_metrics_csv(greedy.metrics, out / "eval.csv")
-        assert isinstance(greedy.env, AssistEnv)
-        evaluated = greedy.env.sim_steps
-        eval_wall = time.monotonic() - started
+    evaluated, eval_wall = evaluate(run, out)
     info = {
         "train_wall": train_wall,
         "eval_wall": eval_wall,

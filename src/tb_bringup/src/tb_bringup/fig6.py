@@ -29,7 +29,7 @@ from pathlib import Path
 import yaml
 
 from tb_bringup.analyze import plot_fig6
-from tb_bringup.assist_train import AssistRun, run_one
+from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_one
 from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
 from tb_bringup.results import markdown_table
 from tb_common.paths import share
@@ -167,6 +167,9 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
 
 
 def run_inprocess(run: AssistRun, arm: str, out: Path) -> str:
+    if episodes_done(out) >= run.episodes and (out / "run.json").exists():
+        steps, wall = evaluate(run, out)
+        return f"{ARMS[arm]} seed {run.seed}: greedy evaluations only, {wall:.0f} s ({steps} simulator steps)"
     info = run_one(run, out)
     return (
         f"{ARMS[arm]} seed {run.seed}: {run.episodes} episodes in {info['train_wall']:.0f} s "
@@ -198,9 +201,12 @@ def table(summary: dict) -> str:
                 "contacts": number(arm["contacts"]),
                 "takeovers / episode": number(arm["takeovers_per_episode"]),
                 "DWA steps / episode": number(arm["dwa_steps_per_episode"], 1),
+                "DWA share": number(arm["dwa_step_share"]),
                 "drive-home failures → teleport": f"{number(arm['drive_home_failures'])} of "
                 f"{number(arm['drive_home_attempts'])}",
                 "greedy goals (ε 0, no DWA)": number(arm["greedy_goals_mean"], 1),
+                "greedy behind the DWA: goals, DWA share": f"{number(arm.get('greedy_assisted_goals_mean'), 1)}, "
+                f"{number(arm.get('greedy_assisted_dwa_step_share'))}",
             }
         )
     return markdown_table(rows)
@@ -266,6 +272,15 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
         print(f"fig6: map {map_yaml}", flush=True)
     runs = [(arm, s) for s in range(args.seeds) for arm in args.arms]
     todo = [(arm, s) for arm, s in runs if episodes_done(run_dir(out, arm, s)) < args.episodes]
+    if args.backend == "inprocess" and args.eval_episodes > 0:
+        # a finished run without one of the greedy evaluations (a run from before it was added) gets just that
+        todo += [
+            (arm, s)
+            for arm, s in runs
+            if (arm, s) not in todo
+            and (run_dir(out, arm, s) / "run.json").exists()
+            and not all((run_dir(out, arm, s) / name).exists() for name in EVALUATIONS)
+        ]
     futures: list[Future[str]] = []
     if args.backend == "graph":
         ports = iter(range(args.port, args.port + len(todo) + 1))

@@ -76,12 +76,27 @@ def seed_summary(run: Path, episodes: int) -> dict:
             "drive_home_failures": resets.get("failed"),
             "teleports": resets.get("failed") if resets.get("fallback") else None,
         }
-    if (run / "eval.csv").exists():
-        e = read_metrics(run / "eval.csv")
-        out["greedy_episodes"] = len(e["episode"])
-        out["greedy_goals"] = float(e["total_goals"][-1])
-        out["greedy_collisions"] = int(e["collision"].sum())
+    for name, key in (("eval.csv", "greedy"), ("eval_assisted.csv", "greedy_assisted")):
+        if (run / name).exists():
+            e = read_metrics(run / name)
+            out[f"{key}_episodes"] = len(e["episode"])
+            out[f"{key}_goals"] = float(e["total_goals"][-1])
+            out[f"{key}_collisions"] = int(e["collision"].sum())
+            out[f"{key}_dwa_steps"] = int(e["assisted_steps"].sum())
+            out[f"{key}_steps"] = int(e["steps"].sum())
     return out
+
+
+def greedy_summary(per_seed: list[dict], key: str) -> dict:
+    """greedy: the final checkpoint at epsilon 0 with the arbiter off; greedy_assisted: behind it."""
+    runs = [s for s in per_seed if f"{key}_goals" in s]
+    episodes = sum(s[f"{key}_episodes"] for s in runs)
+    steps = sum(s[f"{key}_steps"] for s in runs)
+    return {
+        f"{key}_goals_mean": _mean([s[f"{key}_goals"] for s in runs]),
+        f"{key}_collision_fraction": sum(s[f"{key}_collisions"] for s in runs) / episodes if episodes else None,
+        f"{key}_dwa_step_share": sum(s[f"{key}_dwa_steps"] for s in runs) / steps if steps else None,
+    }
 
 
 def _total(per_seed: list[dict], key: str) -> int | None:
@@ -97,8 +112,6 @@ def arm_summary(per_seed: list[dict]) -> dict:
     dwa_goals = [s["goals_on_dwa_steps"] for s in per_seed]
     known = None not in dwa_goals
     takeovers = _total(per_seed, "takeovers")
-    greedy = [s for s in per_seed if "greedy_goals" in s]
-    greedy_episodes = sum(s["greedy_episodes"] for s in greedy)
     return {
         "seeds": len(per_seed),
         "episodes": min(s["episodes"] for s in per_seed),
@@ -115,10 +128,8 @@ def arm_summary(per_seed: list[dict]) -> dict:
         "drive_home_attempts": _total(per_seed, "drive_home_attempts"),
         "drive_home_failures": _total(per_seed, "drive_home_failures"),
         "teleports": _total(per_seed, "teleports"),
-        "greedy_goals_mean": _mean([s["greedy_goals"] for s in greedy]),
-        "greedy_collision_fraction": sum(s["greedy_collisions"] for s in greedy) / greedy_episodes
-        if greedy_episodes
-        else None,
+        **greedy_summary(per_seed, "greedy"),
+        **greedy_summary(per_seed, "greedy_assisted"),
         "per_seed": per_seed,
     }
 

@@ -1,6 +1,7 @@
 """Training behind the DWA arbiter in-process (AssistEnv): deterministic, drives home between episodes, and the
 Fig. 6 runner's summary of it."""
 
+import csv
 import json
 import math
 from dataclasses import asdict
@@ -87,6 +88,11 @@ def test_bad_localization_and_missing_map_are_named(maze):
         make_env(AssistRun(seed=0, localization="saved_map"), maze, sim_config, 0.17)
 
 
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def test_fig6_inprocess_writes_the_summary(tmp_path, capsys):
     out = tmp_path / "fig6"
     args = ["--backend", "inprocess", "--noise", "none", "--seeds", "2", "--episodes", "2", "--eval-episodes", "1"]
@@ -111,6 +117,19 @@ def test_fig6_inprocess_writes_the_summary(tmp_path, capsys):
     expected = np.mean([s["goals"] for s in seeds])
     assert summary["arms"]["dql_dwa"]["goals_mean"] == pytest.approx(expected)
     assert (out / "fig6.png").exists() and "DQL + DWA" in capsys.readouterr().out
+    # Each final checkpoint also plays greedily behind the arbiter, the DQL-alone arm's too.
+    for arm in ("dql_dwa", "dql"):
+        a = summary["arms"][arm]
+        assert a["greedy_assisted_goals_mean"] is not None and 0.0 <= a["greedy_assisted_dwa_step_share"] <= 1.0
+        assert len(rows(out / arm / "seed_0" / "eval_assisted.csv")) == 1
+    # A finished run without that evaluation (one from before it existed) gets only the evaluation.
+    run = out / "dql" / "seed_1"
+    trained = (run / "metrics.csv").read_bytes(), (run / "checkpoint.pt").read_bytes()
+    (run / "eval_assisted.csv").unlink()
+    assert fig6_main(args) == 0
+    assert "DQL alone seed 1: greedy evaluations only" in capsys.readouterr().out
+    assert len(rows(run / "eval_assisted.csv")) == 1
+    assert ((run / "metrics.csv").read_bytes(), (run / "checkpoint.pt").read_bytes()) == trained
 
 
 def test_fig6_refuses_live_slam_in_process(tmp_path, capsys):
