@@ -124,10 +124,9 @@ def write_records(env: AssistEnv, out: Path) -> None:
     (out / "resets.json").write_text(json.dumps(report) + "\n")
 
 
-# Where a greedy checkpoint also runs behind the arbiter: the paper's takeover distance, for either arm's checkpoint.
-EVAL_TAKEOVER = 0.17
-# file -> the arbiter's takeover distance while the final checkpoint plays greedily (0: off, driving home only)
-EVALUATIONS = {"eval.csv": 0.0, "eval_assisted.csv": EVAL_TAKEOVER}
+# file -> the arbiter's takeover distance while the final checkpoint plays greedily: 0, off (driving home only);
+# None, dwa.yaml's (the paper's 0.17 m), for either arm's checkpoint
+EVALUATIONS: dict[str, float | None] = {"eval.csv": 0.0, "eval_assisted.csv": None}
 
 
 def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
@@ -142,6 +141,8 @@ def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
     for name, takeover in EVALUATIONS.items():
         if (out / name).exists():
             continue
+        if takeover is None:
+            takeover = arbiter_params(None, run.dwa_overrides).takeover_distance
         greedy = build(run, episodes=run.eval_episodes, learn=False, takeover=takeover)
         greedy.load_state_dict(load_checkpoint(out / "checkpoint.pt"), str(out / "checkpoint.pt"), resume=False)
         for _ in range(run.eval_episodes):
