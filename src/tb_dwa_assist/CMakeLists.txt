@@ -16,7 +16,7 @@ catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 
 # The planner core: plain C++17, no ROS headers.
 add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/window.cpp src/critics.cpp
-  src/dwa.cpp src/astar.cpp src/stuck.cpp src/params.cpp src/takeover.cpp src/arbiter.cpp src/freshness.cpp
+  src/dwa.cpp src/astar.cpp src/stuck.cpp src/params.cpp src/takeover.cpp src/arbiter.cpp src/arbitration.cpp src/freshness.cpp
   src/stamps.cpp)
 target_include_directories(tb_dwa_core PUBLIC include)
 # The core is ours alone, so every warning is an error there (ROS headers in the node are not held to it).
@@ -44,6 +44,7 @@ target_link_libraries(bench_dwa tb_dwa_core)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dwa_core test/test_window.cpp test/test_trajectory.cpp test/test_critics.cpp
     test/test_dwa.cpp test/test_astar.cpp test/test_grid.cpp test/test_params.cpp test/test_arbiter.cpp
+    test/test_arbitration.cpp
     test/test_freshness.cpp test/test_stamps.cpp test/test_closed_loop.cpp test/main.cpp)
   target_link_libraries(test_dwa_core tb_dwa_core)
   find_package(rostest REQUIRED)

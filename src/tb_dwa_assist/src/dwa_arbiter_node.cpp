@@ -17,7 +17,7 @@
 #include <mutex>
 #include <optional>
 
-#include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/arbitration.hpp"
 #include "tb_dwa_assist/freshness.hpp"
 #include "tb_dwa_assist/params.hpp"
 #include "tb_dwa_assist/ros_conversions.hpp"
@@ -32,8 +32,7 @@ class Arbiter {
       : nh_(nh),
         p_(params),
         poses_({params.map_frame, params.odom_frame, params.base_frame, params.sensor_timeout}),
-        takeover_(params.takeover_distance, params.hand_back),
-        assist_(params) {
+        core_(params) {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
     candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
@@ -57,7 +56,7 @@ class Arbiter {
     try {
       tb::Grid grid = tb::gridOf(*m, p_);
       std::lock_guard<std::mutex> lock(mutex_);
-      assist_.setMap(std::move(grid));
+      core_.setMap(std::move(grid));
       ROS_INFO("dwa_arbiter: map %ux%u at %.3f m", m->info.width, m->info.height, m->info.resolution);
     } catch (const std::invalid_argument& e) {
       ROS_ERROR("dwa_arbiter: /map rejected: %s (keeping the previous map)", e.what());
@@ -87,8 +86,7 @@ class Arbiter {
                  (scan_->header.stamp - s->header.stamp).toSec());
         used_scan_ = ros::Time();
         if (odom_ && odom_->header.stamp > s->header.stamp) odom_.reset();  // from the old clock
-        assist_.reset();
-        takeover_.reset();
+        core_.restart();
         time_jumped_ = true;
       }
       scan_ = s;
@@ -139,8 +137,7 @@ class Arbiter {
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    goal_ = tb::Point{in_map.pose.position.x, in_map.pose.position.y};
-    assist_.resetPath();
+    core_.setGoal({in_map.pose.position.x, in_map.pose.position.y});
   }
 
   void onDqn(const geometry_msgs::Twist& dqn) {
@@ -153,54 +150,33 @@ class Arbiter {
       std::unique_lock<std::mutex> lock(mutex_);
       answered = waitForScanAfter(lock, used_scan_);
     }
-    tb_msgs::ArbiterState state;
-    state.dqn_cmd = dqn;
-    geometry_msgs::Twist out;
     std::string why;
-    std::optional<tb::Pose2D> pose = poses_.robotPose(&why, scanStamp());
+    const std::optional<tb::Pose2D> pose = poses_.robotPose(&why, scanStamp());
     std::lock_guard<std::mutex> lock(mutex_);
     if (driving_home_) return;  // drive-home started while this command waited
     if (scan_) used_scan_ = scan_->header.stamp;
+    const tb::ArbiterInput in =
+        inputs(pose, answered ? stale(pose, why) : "no new /scan and /odom within 0.5 s (wall) of the command");
+    const tb::Decision d = core_.decide(in, {dqn.linear.x, dqn.angular.z});
+    if (d.controller == tb::Controller::kStop) ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", d.reason.c_str());
+    tb_msgs::ArbiterState state;
+    state.dqn_cmd = dqn;
     state.header.stamp = used_scan_;  // the scan this decision answers: the agent pairs them by stamp
-    const double closest = tb::closestReturn(scanView());
-    state.closest_obstacle = closest;
-    if (!tb::finite(dqn)) {
-      state.controller = tb_msgs::ArbiterState::STOP;
-      state.reason = "non-finite DQN command";
-      ROS_WARN_THROTTLE(2.0, "dwa_arbiter: non-finite /dql/cmd_vel refused");
-    } else if (!answered || !sensorsFresh(&why) || !pose) {
-      state.controller = tb_msgs::ArbiterState::STOP;
-      state.reason = answered ? why : "no new /scan and /odom within 0.5 s (wall) of the command";
-      ROS_ERROR_THROTTLE(2.0, "dwa_arbiter: stopping: %s", state.reason.c_str());
-    } else if (const tb::Takeover::Decision d = takeover_.update(closest); d.dwa) {
-      if (d.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
-      state.reason = takeover_.reason(closest, d);
-      const tb::AssistCommand c = assist(*pose, goal_ ? *goal_ : aheadOf(*pose), goal_.has_value(), false);
-      state.controller = tb::controllerOf(c.mode);
-      out = tb::twist(c.cmd);
-      ++dwa_steps_;
-    } else {
-      state.controller = tb_msgs::ArbiterState::DQN;
-      out = dqn;
-      ++dqn_steps_;
-    }
-    publish(out, state);
+    publish(d, state, pose);
   }
 
   // --- helpers: called with mutex_ held, except scanStamp(), which must be called without it ----------------------
   tb::ScanView scanView() const { return scan_ ? tb::scanView(*scan_) : tb::ScanView{}; }
 
-  tb::AssistCommand assist(const tb::Pose2D& pose, tb::Point target, bool has_goal, bool drive_home) {
-    const tb::Velocity current{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z};
-    tb::AssistCommand c =
-        assist_.command({pose, current, scanView(), clockNow().toSec(), target, has_goal, drive_home});
-    if (c.no_path)
-      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", target.x, target.y);
-    if (c.plan) publishCandidates(pose, c.steered, *c.plan);
-    return c;
+  // What the core decides on: the latest scan, `pose` at its time, odometry's velocity and the controller's clock.
+  tb::ArbiterInput inputs(const std::optional<tb::Pose2D>& pose, std::optional<std::string> why) const {
+    const tb::Velocity current =
+        odom_ ? tb::Velocity{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z} : tb::Velocity{};
+    return {scanView(), pose, current, clockNow().toSec(), std::move(why)};
   }
 
-  bool sensorsFresh(std::string* why) const {
+  // Why the sensors (or the pose, with tf's `pose_why`) cannot be used now; nothing when they can.
+  std::optional<std::string> stale(const std::optional<tb::Pose2D>& pose, const std::string& pose_why) const {
     const ros::Time now = ros::Time::now();
     const ros::WallTime wall = ros::WallTime::now();
     tb::SensorAges ages;
@@ -208,9 +184,9 @@ class Arbiter {
     if (odom_) ages.odom = (now - odom_->header.stamp).toSec(), ages.odom_wall = (wall - odom_wall_).toSec();
     if (!map_odom_wall_.isZero()) ages.map_odom_wall = (wall - map_odom_wall_).toSec();
     ages.map_odom_static = map_odom_static_;
-    const std::optional<std::string> stale = tb::staleReason(ages, p_);
-    if (stale) *why = *stale;
-    return !stale;
+    if (std::optional<std::string> reason = tb::staleReason(ages, p_)) return reason;
+    if (!pose) return pose_why;
+    return std::nullopt;
   }
 
   // The controller's time. In lockstep the latest scan's stamp: the clock stands at it while nodes think, but
@@ -233,111 +209,83 @@ class Arbiter {
     return scan_ ? scan_->header.stamp : ros::Time(0);
   }
 
-  tb::Point aheadOf(const tb::Pose2D& p) const { return {p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)}; }
-
-  // For views (live_view, bags): every scored arc with its terms, as Nav2's DWB publishes critic scores.
-  void publishCandidates(const tb::Pose2D& pose, const tb::Point& target, const tb::DwaResult& r) {
-    if (candidates_pub_.getNumSubscribers() == 0) return;
-    tb_msgs::DwaCandidates msg = tb::candidatesMessage(pose, target, r, assist_.planner().config().horizon);
-    msg.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
-    msg.header.frame_id = p_.map_frame;
-    candidates_pub_.publish(msg);
-  }
-
-  void publish(const geometry_msgs::Twist& out, tb_msgs::ArbiterState& state) {
+  // The decision as /cmd_vel and dwa/state, and for views (live_view, bags) every arc the DWA scored with its
+  // terms, as Nav2's DWB publishes critic scores.
+  void publish(const tb::Decision& d, tb_msgs::ArbiterState& state, const std::optional<tb::Pose2D>& pose = {}) {
+    if (d.assist && d.assist->no_path)
+      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", d.assist->steered.x,
+                        d.assist->steered.y);
+    if (d.assist && d.assist->plan && pose && candidates_pub_.getNumSubscribers() > 0) {
+      tb_msgs::DwaCandidates msg = tb::candidatesMessage(*pose, d.assist->steered, *d.assist->plan, p_.dwa.horizon);
+      msg.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
+      msg.header.frame_id = p_.map_frame;
+      candidates_pub_.publish(msg);
+    }
     if (state.header.stamp.isZero()) state.header.stamp = scan_ ? scan_->header.stamp : ros::Time::now();
-    state.cmd = out;
-    state.takeovers = takeover_.takeovers();
-    state.dwa_steps = dwa_steps_;
-    state.dqn_steps = dqn_steps_;
-    cmd_pub_.publish(out);
+    state.controller = tb::controllerConstant(d.controller);
+    state.reason = d.reason;
+    state.closest_obstacle = d.closest;
+    state.cmd = tb::twist(d.cmd);
+    state.takeovers = core_.takeover().takeovers();
+    state.dwa_steps = core_.dwaSteps();
+    state.dqn_steps = core_.dqnSteps();
+    cmd_pub_.publish(state.cmd);
     state_pub_.publish(state);
   }
 
   // --- drive home ------------------------------------------------------------------------------------------------
   void driveHome(const tb_msgs::DriveHomeGoalConstPtr& goal) {
-    tb_msgs::DriveHomeResult result;
     const tb::Point target{goal->target.x, goal->target.y};
-    const ros::Time start = [this] {
-      std::lock_guard<std::mutex> lock(mutex_);
-      return clockNow();
-    }();
     driving_home_ = true;
     struct Done {
       std::atomic<bool>& flag;
       ~Done() { flag = false; }
     } done{driving_home_};
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      assist_.reset();
-      time_jumped_ = false;
-    }
-    bool answered = true;  // lockstep: the last command was answered by a scan (the simulator is stepping)
-    {
-      // Decide on a scan taken after the goal arrived: the last one may predate a teleport or the DQN's last step
-      // (the pose at its stamp would say "home" when the robot is elsewhere). In lockstep a stop command is what
-      // makes the simulator publish the next one.
-      std::unique_lock<std::mutex> lock(mutex_);
-      const ros::Time before = scan_ ? scan_->header.stamp : ros::Time();
-      tb_msgs::ArbiterState state;
-      state.controller = tb_msgs::ArbiterState::DRIVE_HOME;
-      state.reason = "waiting for a scan after the goal";
-      publish(geometry_msgs::Twist(), state);
-      answered = waitForScanAfter(lock, before) || !p_.sync_to_clock;
-    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    const ros::Time start = clockNow();
+    tb::DriveHome home = core_.startDriveHome(target, goal->tolerance, goal->timeout);
+    time_jumped_ = false;
+    // Decide on a scan taken after the goal arrived: the last one may predate a teleport or the DQN's last step (the
+    // pose at its stamp would say "home" when the robot is elsewhere). In lockstep a stop command is what makes the
+    // simulator publish the next one.
+    tb_msgs::ArbiterState state;
+    tb::Decision waiting{tb::Controller::kDriveHome, "waiting for a scan after the goal", {}, 0.0, std::nullopt};
+    const ros::Time before = scan_ ? scan_->header.stamp : ros::Time();
+    publish(waiting, state);
+    // lockstep: the last command was answered by a scan (the simulator is stepping)
+    bool answered = waitForScanAfter(lock, before) || !p_.sync_to_clock;
+    lock.unlock();
     const ros::WallTime wall_start = ros::WallTime::now();
-    tb::DriveHome home(target, tb::driveHomeLimits(goal->tolerance, goal->timeout, p_));
+    tb_msgs::DriveHomeResult result;
     bool started = false;             // result.start holds the first pose known
     std::string controller = "none";  // what drove the last command
     while (ros::ok()) {
       std::string why;
       const std::optional<tb::Pose2D> pose = poses_.robotPose(&why, scanStamp());
-      std::unique_lock<std::mutex> lock(mutex_);
+      lock.lock();
       if (scan_) used_scan_ = scan_->header.stamp;
-      tb_msgs::ArbiterState state;
-      state.controller = tb_msgs::ArbiterState::DRIVE_HOME;
-      state.closest_obstacle = tb::closestReturn(scanView());
-      geometry_msgs::Twist out;
-      if (!answered) why = "no new /scan within 0.5 s (wall) of the last command";
-      const bool fresh = answered && sensorsFresh(&why) && pose;
-      const tb::DriveHomeOutcome outcome =
-          home.judge({pose, fresh, action_->isPreemptRequested(), time_jumped_, (clockNow() - start).toSec(),
-                      (ros::WallTime::now() - wall_start).toSec()},
-                     assist_);
+      const tb::ArbiterInput in =
+          inputs(pose, answered ? stale(pose, why) : "no new /scan within 0.5 s (wall) of the last command");
+      const tb::DriveHomeDecision d =
+          core_.driveHomeStep(home,
+                              {pose, !in.stale, action_->isPreemptRequested(), time_jumped_,
+                               (clockNow() - start).toSec(), (ros::WallTime::now() - wall_start).toSec()},
+                              in);
       result.distance = home.status().remaining;
       if (pose && !started) {
         result.start = tb::pose2D(*pose);
         started = true;
       }
-      if (outcome != tb::DriveHomeOutcome::kContinue) {
-        publish(out, state);  // stop
+      state = tb_msgs::ArbiterState();
+      const ros::Time last_scan = scan_ ? scan_->header.stamp : ros::Time();
+      publish(d.decision, state, pose);  // a stop once the drive ends
+      if (d.outcome != tb::DriveHomeOutcome::kContinue) {
         lock.unlock();
-        result.success = outcome == tb::DriveHomeOutcome::kReached;
-        result.outcome = tb::outcomeConstant(outcome);
-        result.controller = controller;
-        if (!result.success && outcome != tb::DriveHomeOutcome::kPreempted)
-          ROS_WARN("dwa_arbiter: drive home to (%.2f, %.2f) failed (%s) from (%.2f, %.2f, %.2f rad), %.2f m left, %s",
-                   target.x, target.y, result.outcome.c_str(), result.start.x, result.start.y, result.start.theta,
-                   result.distance, controller.c_str());
-        if (outcome == tb::DriveHomeOutcome::kPreempted)
-          action_->setPreempted(result);
-        else if (result.success)
-          action_->setSucceeded(result);
-        else
-          action_->setAborted(result, result.outcome);
+        finish(d.outcome, target, controller, result);
         return;
       }
-      if (fresh) {
-        const tb::AssistCommand c = assist(*pose, target, true, true);
-        out = tb::twist(c.cmd);
-        state.reason = c.mode == tb::AssistMode::kPlan ? "drive_home" : tb::modeName(c.mode);
-      } else {
-        state.reason = why;
-      }
-      controller = state.reason;
-      const ros::Time last_scan = scan_ ? scan_->header.stamp : ros::Time();
-      publish(out, state);
-      if (!fresh) {
+      controller = d.decision.reason;
+      if (in.stale) {
         // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
         // (sim time) in a moment of wall time, before the missing node is back.
         lock.unlock();
@@ -346,11 +294,25 @@ class Arbiter {
       }
       tb_msgs::DriveHomeFeedback fb;
       fb.distance = home.status().remaining;
-      fb.controller = state.reason;
+      fb.controller = controller;
       action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
       answered = waitForScanAfter(lock, last_scan) || !p_.sync_to_clock;
+      lock.unlock();
     }
+  }
+
+  void finish(tb::DriveHomeOutcome outcome, const tb::Point& target, const std::string& controller,
+              tb_msgs::DriveHomeResult& result) {
+    result.success = outcome == tb::DriveHomeOutcome::kReached;
+    result.outcome = tb::outcomeConstant(outcome);
+    result.controller = controller;
+    if (outcome == tb::DriveHomeOutcome::kPreempted) return action_->setPreempted(result);
+    if (result.success) return action_->setSucceeded(result);
+    ROS_WARN("dwa_arbiter: drive home to (%.2f, %.2f) failed (%s) from (%.2f, %.2f, %.2f rad), %.2f m left, %s",
+             target.x, target.y, result.outcome.c_str(), result.start.x, result.start.y, result.start.theta,
+             result.distance, controller.c_str());
+    action_->setAborted(result, result.outcome);
   }
 
   ros::NodeHandle nh_;
@@ -359,8 +321,7 @@ class Arbiter {
   std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
   ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
-  tb::Takeover takeover_;
-  tb::AssistController assist_;
+  tb::Arbitration core_;
   std::mutex mutex_;
   std::condition_variable scan_cv_;
   sensor_msgs::LaserScanConstPtr scan_;
@@ -369,9 +330,7 @@ class Arbiter {
   ros::WallTime scan_wall_, odom_wall_, map_odom_wall_;  // when each last arrived
   bool map_odom_static_ = false;
   bool time_jumped_ = false;  // a scan went back in time since the drive home started
-  std::optional<tb::Point> goal_;
   std::atomic<bool> driving_home_{false};
-  uint32_t dwa_steps_ = 0, dqn_steps_ = 0;
 };
 
 int main(int argc, char** argv) {

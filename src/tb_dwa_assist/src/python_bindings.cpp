@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/arbitration.hpp"
 #include "tb_dwa_assist/params.hpp"
 
 namespace py = pybind11;
@@ -80,6 +81,71 @@ void setParams(tb::ArbiterParams& p, const py::dict& d, const std::string& prefi
     else
       tb::setParam(p, key, paramValue(key, v));
   }
+}
+
+tb::Grid occupancyGrid(const py::array& data, double resolution, std::tuple<double, double> origin,
+                       int occupied_threshold, const std::string& unknown) {
+  auto grid = py::array_t<std::int8_t, py::array::c_style | py::array::forcecast>::ensure(data);
+  if (!grid || grid.ndim() != 2) bad("data: expected a 2-D (height, width) array of occupancy values");
+  if (unknown != "free" && unknown != "occupied") bad("unknown: expected 'free' or 'occupied', got '" + unknown + "'");
+  const auto h = static_cast<int>(grid.shape(0)), w = static_cast<int>(grid.shape(1));
+  std::vector<std::int8_t> cells(grid.data(), grid.data() + grid.size());
+  return tb::Grid::fromOccupancy(w, h, resolution, point("origin", origin), cells, occupied_threshold,
+                                 unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied);
+}
+
+tb::Grid occupancyGrid(const py::array& data, double resolution, std::tuple<double, double> origin,
+                       const tb::ArbiterParams& p) {
+  return occupancyGrid(data, resolution, origin, p.occupied_threshold,
+                       p.unknown_cells == tb::UnknownPolicy::kFree ? "free" : "occupied");
+}
+
+tb::Velocity velocity(const std::string& name, const std::tuple<double, double>& vel) {
+  const auto [v, w] = vel;
+  finite(name + ".v", v);
+  finite(name + ".w", w);
+  return {v, w};
+}
+
+// What the DWA side did, as a dict: {v, w, mode (plan | recovery | rotate), steered, no_path, arcs, best}.
+void putAssist(py::dict& d, const tb::AssistCommand& out) {
+  d["v"] = out.cmd.v;
+  d["w"] = out.cmd.w;
+  d["mode"] = tb::modeName(out.mode);
+  d["steered"] = py::make_tuple(out.steered.x, out.steered.y);
+  d["no_path"] = out.no_path;
+  if (out.plan) {
+    py::list arcs;
+    for (const auto& a : out.plan->candidates)
+      arcs.append(py::make_tuple(a.vel.v, a.vel.w, a.admissible, a.heading, a.clearance, a.velocity, a.score));
+    d["arcs"] = arcs;
+    d["best"] = out.plan->found ? out.plan->best : -1;
+  }
+}
+
+// A decision as a dict: {controller, reason, v, w, closest}, and the DWA side's keys when it ran.
+py::dict decisionDict(const tb::Decision& decision) {
+  py::dict d;
+  if (decision.assist) putAssist(d, *decision.assist);
+  d["controller"] = tb::controllerName(decision.controller);
+  d["reason"] = decision.reason;
+  d["v"] = decision.cmd.v;
+  d["w"] = decision.cmd.w;
+  d["closest"] = decision.closest;
+  return d;
+}
+
+// The arbiter's inputs; `s` must outlive the returned view.
+tb::ArbiterInput arbiterInput(const Scan& s, std::optional<std::tuple<double, double, double>> robot,
+                              std::tuple<double, double> current, double now, std::optional<std::string> stale) {
+  tb::ArbiterInput in;
+  in.scan = s.view;
+  if (robot) in.pose = pose("pose", *robot);
+  in.current = velocity("current", current);
+  finite("now", now);
+  in.now = now;
+  in.stale = std::move(stale);
+  return in;
 }
 
 }  // namespace
@@ -155,15 +221,7 @@ PYBIND11_MODULE(_core, m) {
           "set_map",
           [](tb::AssistController& c, const py::array& data, double resolution, std::tuple<double, double> origin,
              int occupied_threshold, const std::string& unknown) {
-            auto grid = py::array_t<std::int8_t, py::array::c_style | py::array::forcecast>::ensure(data);
-            if (!grid || grid.ndim() != 2) bad("data: expected a 2-D (height, width) array of occupancy values");
-            if (unknown != "free" && unknown != "occupied")
-              bad("unknown: expected 'free' or 'occupied', got '" + unknown + "'");
-            const auto h = static_cast<int>(grid.shape(0)), w = static_cast<int>(grid.shape(1));
-            std::vector<std::int8_t> cells(grid.data(), grid.data() + grid.size());
-            c.setMap(
-                tb::Grid::fromOccupancy(w, h, resolution, point("origin", origin), cells, occupied_threshold,
-                                        unknown == "free" ? tb::UnknownPolicy::kFree : tb::UnknownPolicy::kOccupied));
+            c.setMap(occupancyGrid(data, resolution, origin, occupied_threshold, unknown));
           },
           py::arg("data"), py::arg("resolution"), py::arg("origin"), py::arg("occupied_threshold") = 65,
           py::arg("unknown") = "free", "An OccupancyGrid's cells (-1/0..100), row 0 at the origin's y.")
@@ -185,31 +243,15 @@ PYBIND11_MODULE(_core, m) {
             const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
             tb::AssistInput in;
             in.pose = pose("pose", robot);
-            const auto [v, w] = current;
-            finite("current.v", v);
-            finite("current.w", w);
-            in.current = {v, w};
+            in.current = velocity("current", current);
             in.scan = s.view;
             finite("now", now);
             in.now = now;
             in.target = point("target", target);
             in.has_goal = has_goal;
             in.drive_home = drive_home;
-            const tb::AssistCommand out = c.command(in);
             py::dict d;
-            d["v"] = out.cmd.v;
-            d["w"] = out.cmd.w;
-            d["mode"] = tb::modeName(out.mode);
-            d["steered"] = py::make_tuple(out.steered.x, out.steered.y);
-            d["no_path"] = out.no_path;
-            if (out.plan) {
-              py::list arcs;
-              for (const auto& a : out.plan->candidates)
-                arcs.append(
-                    py::make_tuple(a.vel.v, a.vel.w, a.admissible, a.heading, a.clearance, a.velocity, a.score));
-              d["arcs"] = arcs;
-              d["best"] = out.plan->found ? out.plan->best : -1;
-            }
+            putAssist(d, c.command(in));
             return d;
           },
           py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
@@ -243,4 +285,72 @@ PYBIND11_MODULE(_core, m) {
           "'' while the drive goes on, else its outcome (reached, timeout, no_sensors, no_path, ...), as the node's "
           "drive_home action judges each step; `elapsed` in s of sim time since the goal arrived.")
       .def_property_readonly("remaining", [](const tb::DriveHome& h) { return h.status().remaining; });
+
+  py::class_<tb::Arbitration>(m, "Arbitration")
+      .def(py::init<const tb::ArbiterParams&>(), py::arg("params"),
+           "The dwa_arbiter node's decisions: who drives each DQN command, and each step of a drive home.")
+      .def(
+          "set_map",
+          [](tb::Arbitration& a, const py::array& data, double resolution, std::tuple<double, double> origin) {
+            a.setMap(occupancyGrid(data, resolution, origin, a.params()));
+          },
+          py::arg("data"), py::arg("resolution"), py::arg("origin"),
+          "An OccupancyGrid's cells (-1/0..100), row 0 at the origin's y; occupied and unknown as the parameters say.")
+      .def(
+          "set_goal", [](tb::Arbitration& a, std::tuple<double, double> goal) { a.setGoal(point("goal", goal)); },
+          py::arg("goal"), "The episode's goal, map frame (as /goal).")
+      .def("restart", &tb::Arbitration::restart)
+      .def(
+          "decide",
+          [](tb::Arbitration& a, std::optional<std::tuple<double, double, double>> robot,
+             std::tuple<double, double> current, const py::array& ranges, double angle_min, double angle_increment,
+             double range_min, double range_max, double now, std::tuple<double, double> dqn,
+             std::optional<std::string> stale) {
+            const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
+            const auto [v, w] = dqn;  // a non-finite command is the arbiter's to refuse
+            return decisionDict(a.decide(arbiterInput(s, robot, current, now, std::move(stale)), {v, w}));
+          },
+          py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
+          py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("dqn"), py::arg("stale") = py::none(),
+          "The command for the DQN's (v, w): {controller (dqn | dwa | recovery | rotate | stop), reason, v, w, "
+          "closest, ...}; `stale`: why the sensors cannot be used (a stop).")
+      .def(
+          "start_drive_home",
+          [](tb::Arbitration& a, std::tuple<double, double> target, double tolerance, double timeout) {
+            return a.startDriveHome(point("target", target), tolerance, timeout);
+          },
+          py::arg("target"), py::arg("tolerance") = 0.0, py::arg("timeout") = 0.0,
+          "A DriveHome to `target`; the controller forgets the episode. Tolerance and timeout 0: the parameters'.")
+      .def(
+          "drive_home_step",
+          [](tb::Arbitration& a, tb::DriveHome& home, std::optional<std::tuple<double, double, double>> robot,
+             std::tuple<double, double> current, const py::array& ranges, double angle_min, double angle_increment,
+             double range_min, double range_max, double now, double elapsed, std::optional<std::string> stale,
+             double elapsed_wall) {
+            const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
+            const tb::ArbiterInput in = arbiterInput(s, robot, current, now, std::move(stale));
+            finite("elapsed", elapsed);
+            finite("elapsed_wall", elapsed_wall);
+            tb::DriveHomeStep step;
+            step.pose = in.pose;
+            step.fresh = !in.stale && in.pose;
+            step.elapsed = elapsed;
+            step.elapsed_wall = elapsed_wall;
+            const tb::DriveHomeDecision d = a.driveHomeStep(home, step, in);
+            return std::make_tuple(std::string(tb::outcomeName(d.outcome)), decisionDict(d.decision));
+          },
+          py::arg("home"), py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"),
+          py::arg("angle_increment"), py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("elapsed"),
+          py::arg("stale") = py::none(), py::arg("elapsed_wall") = 0.0,
+          "(outcome, decision): outcome '' while the drive goes on, else reached, timeout, no_path, ...; the "
+          "decision's command is a stop once it ends. `elapsed`: s of sim time since the goal arrived.")
+      .def_property_readonly("takeovers", [](const tb::Arbitration& a) { return a.takeover().takeovers(); })
+      .def_property_readonly("dwa_in_charge", [](const tb::Arbitration& a) { return a.takeover().dwaInCharge(); })
+      .def_property_readonly("dwa_steps", &tb::Arbitration::dwaSteps)
+      .def_property_readonly("dqn_steps", &tb::Arbitration::dqnSteps)
+      .def_property_readonly("has_map", [](const tb::Arbitration& a) { return a.assist().hasMap(); })
+      .def_property_readonly("goal", [](const tb::Arbitration& a) -> std::optional<std::tuple<double, double>> {
+        if (!a.goal()) return std::nullopt;
+        return std::make_tuple(a.goal()->x, a.goal()->y);
+      });
 }

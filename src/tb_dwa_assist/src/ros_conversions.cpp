@@ -86,17 +86,15 @@ geometry_msgs::Twist twist(const Velocity& v) {
 
 bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
 
-std::uint8_t controllerOf(AssistMode mode) {
-  switch (mode) {
-    case AssistMode::kRecovery:
-      return tb_msgs::ArbiterState::RECOVERY;
-    case AssistMode::kRotate:
-      return tb_msgs::ArbiterState::ROTATE;
-    case AssistMode::kPlan:
-      break;
-  }
-  return tb_msgs::ArbiterState::DWA;
-}
+// The core's Controller lists ArbiterState's constants in their order.
+static_assert(static_cast<int>(Controller::kDqn) == tb_msgs::ArbiterState::DQN &&
+              static_cast<int>(Controller::kDwa) == tb_msgs::ArbiterState::DWA &&
+              static_cast<int>(Controller::kRecovery) == tb_msgs::ArbiterState::RECOVERY &&
+              static_cast<int>(Controller::kRotate) == tb_msgs::ArbiterState::ROTATE &&
+              static_cast<int>(Controller::kDriveHome) == tb_msgs::ArbiterState::DRIVE_HOME &&
+              static_cast<int>(Controller::kStop) == tb_msgs::ArbiterState::STOP);
+
+std::uint8_t controllerConstant(Controller c) { return static_cast<std::uint8_t>(c); }
 
 std::string outcomeConstant(DriveHomeOutcome o) {
   using R = tb_msgs::DriveHomeResult;

@@ -1,6 +1,8 @@
-// maze_physical (src/tb_stage_sim/worlds/maze_physical.yaml) rasterised for the planner tests.
+// Test fixtures: maze_physical (src/tb_stage_sim/worlds/maze_physical.yaml) rasterised for the planner tests, and
+// LDS-01 scans.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -50,6 +52,22 @@ inline ScanView lds01View(const std::vector<float>& ranges) {
   v.range_min = 0.12;
   v.range_max = 3.5;
   return v;
+}
+
+// A 360-beam scan of a straight wall `d` metres ahead of the LiDAR (facing +x), nothing elsewhere (range_max).
+struct WallScan {
+  std::vector<float> ranges;
+  ScanView view() const { return lds01View(ranges); }
+};
+
+inline WallScan wallAhead(double d) {
+  WallScan s;
+  for (int i = 0; i < 360; ++i) {
+    const double a = i * 2 * M_PI / 360;
+    const double c = std::cos(a);
+    s.ranges.push_back(c > 0.05 ? static_cast<float>(std::min(3.5, d / c)) : 3.5f);
+  }
+  return s;
 }
 
 }  // namespace tb_dwa_assist::test

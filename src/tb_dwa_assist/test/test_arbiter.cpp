@@ -8,24 +8,10 @@
 #include "tb_dwa_assist/arbiter.hpp"
 
 using namespace tb_dwa_assist;
+using test::wallAhead;
+using test::WallScan;
 
 namespace {
-
-// A 360-beam scan of a straight wall `d` metres ahead of the LiDAR (facing +x), nothing elsewhere (range_max).
-struct WallScan {
-  std::vector<float> ranges;
-  ScanView view() const { return test::lds01View(ranges); }
-};
-
-WallScan wallAhead(double d) {
-  WallScan s;
-  for (int i = 0; i < 360; ++i) {
-    const double a = i * 2 * M_PI / 360;
-    const double c = std::cos(a);
-    s.ranges.push_back(c > 0.05 ? static_cast<float>(std::min(3.5, d / c)) : 3.5f);
-  }
-  return s;
-}
 
 AssistInput at(const Pose2D& pose, const ScanView& scan, Point target, double now = 0.0) {
   AssistInput in;

@@ -159,7 +159,7 @@ class ResetRecord:
     drive_home_failures: int = 0
     drive_home_steps: int = 0
     teleports: int = 0  # the simulator's reset after a failed drive home
-    failures: list[dict] = field(default_factory=list)  # each failed drive: start pose, outcome, controller mode
+    failures: list[dict] = field(default_factory=list)  # each failed drive: start pose, outcome, controller
 
 
 @dataclass(frozen=True)
@@ -185,19 +185,14 @@ class AssistEnv:
         self.lidar = sim_config.lidar
         self.params, self.home = params, home or DriveHome()
         self.poses = pose_source or GroundTruthPose(world)
-        self.takeover = dwa.Takeover.from_params(params)  # the hand-back rule from dwa.yaml too, as the node
-        self.assist = dwa.AssistController(params)
+        self.arbiter = dwa.Arbitration(params)  # the node's decisions, with dwa.yaml's hand-back rule
         if map_grid is None:
             cells, origin = rasterize(world, 0.05)
             map_grid = (cells, 0.05, origin)
         cells, resolution, origin = map_grid
-        self.assist.set_map(
-            np.asarray(cells, dtype=np.int8), resolution, tuple(origin), params.occupied_threshold, params.unknown_cells
-        )
+        self.arbiter.set_map(np.asarray(cells, dtype=np.int8), resolution, tuple(origin))
         self.beam_angles = self.sim.lidar.angles
-        self.goal: tuple[float, float] | None = None  # in the map frame, as the arbiter holds it
         self.records: list[ResetRecord] = []
-        self.dwa_steps = 0
         self.sim_steps = 0  # simulator steps, drives home included
         self.ranges = self._observe()  # the node publishes a first observation at start-up
 
@@ -220,21 +215,20 @@ class AssistEnv:
         p = self.sim.odom_pose
         return arbiter_compose(self.poses.map_to_odom, (p.x, p.y, p.yaw))
 
-    def _command(self, target: tuple[float, float], has_goal: bool, drive_home: bool) -> dict:
+    def _inputs(self) -> dict:
+        """What the node's command callback hands the core: the pose at the scan, odometry's velocity, the scan and
+        its stamp as the controller's time."""
         lidar = self.lidar
-        return self.assist.command(
-            self._arbiter_pose(),
-            self.sim.velocity,
-            self.ranges,
-            lidar.angle_min,
-            lidar.angle_increment,
-            lidar.range_min,
-            lidar.range_max,
-            now=ros_seconds(self.sim.time_ns),
-            target=target,
-            has_goal=has_goal,
-            drive_home=drive_home,
-        )
+        return {
+            "pose": self._arbiter_pose(),
+            "current": self.sim.velocity,
+            "ranges": self.ranges,
+            "angle_min": lidar.angle_min,
+            "angle_increment": lidar.angle_increment,
+            "range_min": lidar.range_min,
+            "range_max": lidar.range_max,
+            "now": ros_seconds(self.sim.time_ns),
+        }
 
     def _drive(self, v: float, w: float) -> bool:
         """One simulator step and the observation after it; True on contact."""
@@ -245,19 +239,12 @@ class AssistEnv:
 
     def _arbitrate(self, dqn: tuple[float, float]) -> tuple[float, float] | None:
         """dwa_arbiter's decision on the current scan: the DWA's command, or None when the DQN's goes through."""
-        closest = dwa.closest_return(self.ranges, self.lidar.range_min, self.lidar.range_max)
-        in_charge, new_takeover = self.takeover.update(closest)
-        if not in_charge:
-            return None
-        if new_takeover:
-            self.assist.restart_progress()
-        if self.goal is not None:
-            c = self._command(self.goal, True, False)
-        else:
-            x, y, yaw = self._arbiter_pose()
-            c = self._command((x + math.cos(yaw), y + math.sin(yaw)), False, False)
-        self.dwa_steps += 1
-        return c["v"], c["w"]
+        d = self.arbiter.decide(dqn=dqn, **self._inputs())
+        return None if d["controller"] == "dqn" else (d["v"], d["w"])
+
+    @property
+    def dwa_steps(self) -> int:
+        return self.arbiter.dwa_steps
 
     # --- Env --------------------------------------------------------------------------------------------------
     def step(self, action: int) -> StepResult:
@@ -274,7 +261,7 @@ class AssistEnv:
         record = ResetRecord()
         self.records.append(record)
         record.drive_home_attempts += 1
-        outcome, mode, start, steps, contacts = self._drive_home()
+        outcome, controller, start, steps, contacts = self._drive_home()
         record.drive_home_steps += steps
         record.drive_home_contacts += contacts
         if outcome == "reached":
@@ -283,7 +270,7 @@ class AssistEnv:
             record.drive_home_contacts += int(self._drive(*(executed or (0.0, 0.0))))
         else:
             record.drive_home_failures += 1
-            record.failures.append({"start": list(start), "outcome": outcome, "mode": mode})
+            record.failures.append({"start": list(start), "outcome": outcome, "controller": controller})
             if self.home.teleport_fallback:
                 record.teleports += 1
                 self.sim.reset()
@@ -292,30 +279,26 @@ class AssistEnv:
         return self.ranges, self._agent_pose()
 
     def _drive_home(self) -> tuple[str, str, Pose, int, int]:
-        """The drive_home action: (outcome, the controller's last mode, start pose, steps, contacts)."""
+        """The drive_home action: (outcome, what drove its last command, start pose, steps, contacts)."""
         start_ns = self.sim.time_ns  # the goal arrives at the clock of the episode's last scan
         start = self._arbiter_pose()
-        target = self.home.target
-        self.assist.reset()
-        home = dwa.DriveHome(target, self.params)  # the goal's tolerance and timeout are 0: the parameters'
+        home = self.arbiter.start_drive_home(self.home.target)  # tolerance and timeout 0: the parameters'
         contacts = int(self._drive(0.0, 0.0))  # a stop, so the drive decides on a scan taken after the goal arrived
-        steps, mode = 1, "plan"
+        steps, controller = 1, "none"
         while True:
-            outcome = home.judge(self._arbiter_pose(), ros_seconds(self.sim.time_ns - start_ns), self.assist)
-            if outcome:
-                contacts += self._drive(0.0, 0.0)  # the action stops the robot as it ends
-                return outcome, mode, start, steps + 1, contacts
-            c = self._command(target, True, True)
-            mode = c["mode"]
-            contacts += self._drive(c["v"], c["w"])
+            elapsed = ros_seconds(self.sim.time_ns - start_ns)
+            outcome, d = self.arbiter.drive_home_step(home, elapsed=elapsed, **self._inputs())
+            contacts += self._drive(d["v"], d["w"])  # once it has ended, the action's stop
             steps += 1
+            if outcome:
+                return outcome, controller, start, steps, contacts
+            controller = d["reason"]
 
     def set_goal(self, goal: tuple[float, float]) -> None:
         if self.poses.agent_frame == "odom":
             m = self.poses.map_to_odom
             goal = goal if m == (0.0, 0.0, 0.0) else compose(m, (goal[0], goal[1], 0.0))[:2]  # tf's identity is exact
-        self.goal = (float(goal[0]), float(goal[1]))
-        self.assist.reset_path()  # the node replans on every /goal
+        self.arbiter.set_goal((float(goal[0]), float(goal[1])))  # the node replans on every /goal
 
     def state_dict(self) -> dict:
         return {"rng": self.sim.rng.bit_generator.state, "time_ns": self.sim.time_ns, "pose": self.poses.state_dict()}

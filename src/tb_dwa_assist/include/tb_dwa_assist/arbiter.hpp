@@ -145,6 +145,7 @@ class DriveHome {
   DriveHomeOutcome judge(const DriveHomeStep& step, const AssistController& assist);
   // The status of the last step judged.
   const DriveHomeStatus& status() const { return status_; }
+  Point target() const { return target_; }
 
  private:
   Point target_;

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/arbitration.hpp"
 #include "tb_dwa_assist/params.hpp"
 
 namespace tb_dwa_assist {
@@ -33,8 +34,8 @@ geometry_msgs::Pose2D pose2D(const Pose2D& p);
 geometry_msgs::Twist twist(const Velocity& v);
 bool finite(const geometry_msgs::Twist& t);
 
-// A takeover's controller as tb_msgs::ArbiterState names it.
-std::uint8_t controllerOf(AssistMode mode);
+// A decision's controller as tb_msgs::ArbiterState names it.
+std::uint8_t controllerConstant(Controller controller);
 
 // The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
 std::string outcomeConstant(DriveHomeOutcome outcome);

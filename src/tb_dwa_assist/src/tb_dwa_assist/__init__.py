@@ -2,6 +2,7 @@
 
 from tb_dwa_assist._core import (
     ArbiterParams,
+    Arbitration,
     AssistController,
     DriveHome,
     Takeover,
@@ -9,4 +10,4 @@ from tb_dwa_assist._core import (
     param_names,
 )
 
-__all__ = ["ArbiterParams", "AssistController", "DriveHome", "Takeover", "closest_return", "param_names"]
+__all__ = ["ArbiterParams", "Arbitration", "AssistController", "DriveHome", "Takeover", "closest_return", "param_names"]

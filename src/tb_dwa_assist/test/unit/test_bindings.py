@@ -136,3 +136,48 @@ def test_a_bad_map_is_a_value_error():
     with pytest.raises(ValueError, match="origin: expected a finite"):
         c.set_map(np.zeros((4, 4), dtype=np.int8), 0.05, (math.nan, 0.0))
     assert not c.has_map
+
+
+def sensing(d: float, **kwargs) -> dict:
+    return {"pose": (0.0, 0.0, 0.0), "current": (0.0, 0.0), "ranges": wall_scan(d), "now": 0.0, **LAYOUT, **kwargs}
+
+
+def test_arbitration_decides_as_the_node():
+    a = dwa.Arbitration(dwa.ArbiterParams())
+    clear = a.decide(dqn=(0.15, 0.0), **sensing(0.6))
+    assert clear["controller"] == "dqn" and (clear["v"], clear["w"]) == (0.15, 0.0)
+    assert clear["closest"] == pytest.approx(0.6)
+    taken = a.decide(dqn=(0.15, 0.0), **sensing(0.16))
+    assert taken["controller"] in ("dwa", "recovery") and taken["v"] <= 0.0 and "mode" in taken
+    assert (a.takeovers, a.dwa_steps, a.dqn_steps, a.dwa_in_charge) == (1, 1, 1, True)
+    stop = a.decide(dqn=(0.15, 0.0), stale="no /odom", **sensing(0.6))
+    assert (stop["controller"], stop["reason"], stop["v"]) == ("stop", "no /odom", 0.0)
+    assert a.decide(dqn=(math.nan, 0.0), **sensing(0.6))["controller"] == "stop"
+    assert a.decide(dqn=(0.15, 0.0), **sensing(0.6, pose=None))["controller"] == "stop"
+    a.restart()
+    assert not a.dwa_in_charge
+    a.set_goal((1.0, 2.0))
+    assert a.goal == (1.0, 2.0)
+    with pytest.raises(ValueError, match="goal: expected a finite"):
+        a.set_goal((math.nan, 0.0))
+
+
+def test_arbitration_drives_home_step_by_step():
+    grid = np.zeros((40, 60), dtype=np.int8)
+    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
+    a = dwa.Arbitration(dwa.ArbiterParams())
+    a.set_map(grid, 0.05, (0.0, 0.0))
+    assert a.has_map
+    home = a.start_drive_home((0.5, 1.0))
+    outcome, d = a.drive_home_step(home, elapsed=1.0, **sensing(3.4, pose=(1.0, 1.0, math.pi)))
+    assert outcome == "" and d["controller"] == "drive_home" and d["reason"] == "drive_home" and d["v"] > 0.0
+    outcome, d = a.drive_home_step(home, elapsed=1.2, stale="no /scan", **sensing(3.4, pose=(1.0, 1.0, math.pi)))
+    assert outcome == "" and (d["reason"], d["v"], d["w"]) == ("no /scan", 0.0, 0.0)
+    outcome, d = a.drive_home_step(home, elapsed=1.4, **sensing(3.4, pose=(2.5, 1.0, math.pi)))
+    assert outcome == "no_path" and (d["v"], d["w"]) == (0.0, 0.0)
+    outcome, _ = a.drive_home_step(home, elapsed=2.0, **sensing(3.4, pose=(0.55, 1.0, math.pi)))
+    assert outcome == "reached"
+    with pytest.raises(ValueError, match="elapsed: expected a finite"):
+        a.drive_home_step(home, elapsed=math.nan, **sensing(3.4))
+    with pytest.raises(ValueError, match="ranges: expected a non-empty 1-D array"):
+        a.decide(dqn=(0.0, 0.0), **{**sensing(3.4), "ranges": np.zeros((2, 3), dtype=np.float32)})

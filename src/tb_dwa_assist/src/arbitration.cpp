@@ -1,0 +1,105 @@
+#include "tb_dwa_assist/arbitration.hpp"
+
+#include <cmath>
+
+namespace tb_dwa_assist {
+
+Controller controllerOf(AssistMode mode) {
+  switch (mode) {
+    case AssistMode::kRecovery:
+      return Controller::kRecovery;
+    case AssistMode::kRotate:
+      return Controller::kRotate;
+    case AssistMode::kPlan:
+      break;
+  }
+  return Controller::kDwa;
+}
+
+const char* controllerName(Controller controller) {
+  switch (controller) {
+    case Controller::kDqn:
+      return "dqn";
+    case Controller::kDwa:
+      return "dwa";
+    case Controller::kRecovery:
+      return "recovery";
+    case Controller::kRotate:
+      return "rotate";
+    case Controller::kDriveHome:
+      return "drive_home";
+    case Controller::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+Arbitration::Arbitration(const ArbiterParams& params)
+    : params_(params), takeover_(params.takeover_distance, params.hand_back), assist_(params) {}
+
+void Arbitration::setGoal(Point goal) {
+  goal_ = goal;
+  assist_.resetPath();
+}
+
+void Arbitration::restart() {
+  assist_.reset();
+  takeover_.reset();
+}
+
+AssistCommand Arbitration::assistCommand(const ArbiterInput& in, Point target, bool has_goal, bool drive_home) {
+  return assist_.command({*in.pose, in.current, in.scan, in.now, target, has_goal, drive_home});
+}
+
+Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
+  Decision d;
+  d.closest = closestReturn(in.scan);
+  if (!std::isfinite(dqn.v) || !std::isfinite(dqn.w)) {
+    d.reason = "non-finite DQN command";
+    return d;
+  }
+  if (in.stale || !in.pose) {
+    d.reason = in.stale ? *in.stale : "no robot pose";
+    return d;
+  }
+  const Takeover::Decision t = takeover_.update(d.closest);
+  if (!t.dwa) {
+    d.controller = Controller::kDqn;
+    d.cmd = dqn;
+    ++dqn_steps_;
+    return d;
+  }
+  if (t.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
+  d.reason = takeover_.reason(d.closest, t);
+  const Pose2D& p = *in.pose;
+  const Point ahead{p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)};
+  d.assist = assistCommand(in, goal_ ? *goal_ : ahead, goal_.has_value(), false);
+  d.controller = controllerOf(d.assist->mode);
+  d.cmd = d.assist->cmd;
+  ++dwa_steps_;
+  return d;
+}
+
+DriveHome Arbitration::startDriveHome(Point target, double tolerance, double timeout) {
+  assist_.reset();
+  return DriveHome(target, driveHomeLimits(tolerance, timeout, params_));
+}
+
+DriveHomeDecision Arbitration::driveHomeStep(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in) {
+  DriveHomeDecision out;
+  out.decision.controller = Controller::kDriveHome;
+  out.decision.closest = closestReturn(in.scan);
+  out.outcome = home.judge(step, assist_);
+  if (out.outcome != DriveHomeOutcome::kContinue) return out;
+  if (!step.fresh || !in.pose) {
+    out.decision.reason = in.stale ? *in.stale : "no robot pose";
+    return out;
+  }
+  out.decision.assist = assistCommand(in, home.target(), true, true);
+  out.decision.cmd = out.decision.assist->cmd;
+  const AssistMode mode = out.decision.assist->mode;
+  out.decision.reason = mode == AssistMode::kPlan ? "drive_home" : modeName(mode);
+  return out;
+}
+
+}  // namespace tb_dwa_assist

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "maze.hpp"
+#include "tb_dwa_assist/arbitration.hpp"
+
+using namespace tb_dwa_assist;
+using test::wallAhead;
+using test::WallScan;
+
+namespace {
+
+ArbiterInput sensing(const ScanView& scan, Pose2D pose = {0.0, 0.0, 0.0}, double now = 0.0) {
+  ArbiterInput in;
+  in.scan = scan;
+  in.pose = pose;
+  in.now = now;
+  return in;
+}
+
+const Velocity kForward{0.15, 0.0};
+
+}  // namespace
+
+TEST(Arbitration, TheDqnDrivesUntilTheClosestReturnIsWithinTheTakeoverDistance) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan far = wallAhead(0.6), near = wallAhead(0.16);
+  const Decision clear = a.decide(sensing(far.view()), kForward);
+  EXPECT_EQ(clear.controller, Controller::kDqn);
+  EXPECT_EQ(clear.cmd.v, kForward.v);
+  EXPECT_FALSE(clear.assist.has_value());
+  EXPECT_NEAR(clear.closest, 0.6, 1e-6);
+  const Decision taken = a.decide(sensing(near.view()), kForward);
+  EXPECT_NE(taken.controller, Controller::kDqn);
+  EXPECT_NE(taken.controller, Controller::kStop);
+  ASSERT_TRUE(taken.assist.has_value());
+  EXPECT_EQ(taken.cmd.v, taken.assist->cmd.v);
+  EXPECT_LE(taken.cmd.v, 0.0);  // not on into the wall
+  EXPECT_NE(taken.reason.find("<= 0.17"), std::string::npos) << taken.reason;
+  EXPECT_EQ(a.takeover().takeovers(), 1u);
+  EXPECT_EQ(a.dqnSteps(), 1u);
+  EXPECT_EQ(a.dwaSteps(), 1u);
+  // The hand-back needs release_scans scans beyond takeover + margin: one clear scan is not enough.
+  EXPECT_NE(a.decide(sensing(far.view()), kForward).controller, Controller::kDqn);
+  EXPECT_EQ(a.decide(sensing(far.view()), kForward).controller, Controller::kDqn);
+}
+
+TEST(Arbitration, StopsOnABadCommandStaleSensorsOrNoPoseWithoutConsultingTheRule) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan near = wallAhead(0.16);
+  const Decision nan = a.decide(sensing(near.view()), {std::numeric_limits<double>::quiet_NaN(), 0.0});
+  EXPECT_EQ(nan.controller, Controller::kStop);
+  EXPECT_EQ(nan.reason, "non-finite DQN command");
+  ArbiterInput stale = sensing(near.view());
+  stale.stale = "scan 0.8 s old";
+  const Decision old = a.decide(stale, kForward);
+  EXPECT_EQ(old.controller, Controller::kStop);
+  EXPECT_EQ(old.reason, "scan 0.8 s old");
+  EXPECT_EQ(old.cmd.v, 0.0);
+  EXPECT_EQ(old.cmd.w, 0.0);
+  ArbiterInput lost = sensing(near.view());
+  lost.pose.reset();
+  EXPECT_EQ(a.decide(lost, kForward).controller, Controller::kStop);
+  EXPECT_EQ(a.takeover().takeovers(), 0u);  // a stop is not a takeover
+  EXPECT_EQ(a.dwaSteps() + a.dqnSteps(), 0u);
+}
+
+TEST(Arbitration, RestartForgetsATakeoverInProgress) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan near = wallAhead(0.16), far = wallAhead(0.6);
+  a.decide(sensing(near.view()), kForward);
+  ASSERT_TRUE(a.takeover().dwaInCharge());
+  a.restart();
+  EXPECT_EQ(a.decide(sensing(far.view()), kForward).controller, Controller::kDqn);
+}
+
+TEST(Arbitration, BeforeTheFirstGoalTheDwaSteersAwayAfterwardsForTheGoal) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan near = wallAhead(0.17);  // within the takeover distance, outside the keep-out (no back-up)
+  const Decision before = a.decide(sensing(near.view()), kForward);
+  ASSERT_TRUE(before.assist.has_value());
+  EXPECT_LT(before.assist->steered.x, 0.0);  // away from the wall ahead, not the point 1 m ahead
+  a.setGoal({0.0, 2.0});
+  ASSERT_TRUE(a.goal().has_value());
+  const Decision after = a.decide(sensing(near.view()), kForward);
+  ASSERT_TRUE(after.assist.has_value());
+  EXPECT_NEAR(after.assist->steered.y, 2.0, 1e-9);  // no map: straight for the goal
+}
+
+TEST(Arbitration, ADriveHomeStepCommandsUntilTheOutcomeThenStops) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan open = wallAhead(3.4);
+  DriveHome home = a.startDriveHome({1.0, 0.0}, 0.0, 0.0);
+  DriveHomeStep step;
+  step.pose = Pose2D{0.0, 0.0, 0.0};
+  step.fresh = true;
+  const DriveHomeDecision going = a.driveHomeStep(home, step, sensing(open.view()));
+  EXPECT_EQ(going.outcome, DriveHomeOutcome::kContinue);
+  EXPECT_EQ(going.decision.controller, Controller::kDriveHome);
+  EXPECT_EQ(going.decision.reason, "drive_home");
+  EXPECT_GT(going.decision.cmd.v, 0.0);
+  // Stale sensors: a stop that says why, and the drive goes on.
+  ArbiterInput stale = sensing(open.view());
+  stale.stale = "no /odom";
+  step.fresh = false;
+  const DriveHomeDecision blind = a.driveHomeStep(home, step, stale);
+  EXPECT_EQ(blind.outcome, DriveHomeOutcome::kContinue);
+  EXPECT_EQ(blind.decision.reason, "no /odom");
+  EXPECT_EQ(blind.decision.cmd.v, 0.0);
+  // Within the parameters' tolerance (0.1 m): reached, and a stop.
+  step.pose = Pose2D{0.95, 0.0, 0.0};
+  step.fresh = true;
+  const DriveHomeDecision there = a.driveHomeStep(home, step, sensing(open.view(), *step.pose));
+  EXPECT_EQ(there.outcome, DriveHomeOutcome::kReached);
+  EXPECT_EQ(there.decision.cmd.v, 0.0);
+  EXPECT_EQ(there.decision.cmd.w, 0.0);
+  EXPECT_FALSE(there.decision.assist.has_value());
+}
+
+TEST(Arbitration, ControllerNamesFollowTheMessagesConstants) {
+  EXPECT_STREQ(controllerName(Controller::kDqn), "dqn");
+  EXPECT_STREQ(controllerName(Controller::kStop), "stop");
+  EXPECT_EQ(controllerOf(AssistMode::kPlan), Controller::kDwa);
+  EXPECT_EQ(controllerOf(AssistMode::kRecovery), Controller::kRecovery);
+  EXPECT_EQ(controllerOf(AssistMode::kRotate), Controller::kRotate);
+}
