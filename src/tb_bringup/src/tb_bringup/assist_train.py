@@ -141,8 +141,8 @@ def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
     for name, takeover in EVALUATIONS.items():
         if (out / name).exists():
             continue
-        if takeover is None:
-            takeover = arbiter_params(None, run.dwa_overrides).takeover_distance
+        if takeover is None:  # the assisted arm's own distance; the DQL-alone arm's is 0: dwa.yaml's
+            takeover = run.takeover_distance or arbiter_params(None, run.dwa_overrides).takeover_distance
         greedy = build(run, episodes=run.eval_episodes, learn=False, takeover=takeover)
         greedy.load_state_dict(load_checkpoint(out / "checkpoint.pt"), str(out / "checkpoint.pt"), resume=False)
         for _ in range(run.eval_episodes):

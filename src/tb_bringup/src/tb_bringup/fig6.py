@@ -45,8 +45,11 @@ def takeover_distance() -> float:
     return float(yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text())["takeover_distance"])
 
 
-def arm_takeover(arm: str) -> float:
-    return takeover_distance() if arm == "dql_dwa" else 0.0
+def arm_takeover(arm: str, distance: float | None = None) -> float:
+    """The arm's takeover distance: `distance` (default dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
+    if arm != "dql_dwa":
+        return 0.0
+    return takeover_distance() if distance is None else distance
 
 
 def code_version() -> str | None:
@@ -136,7 +139,12 @@ def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | No
         f"overrides:={args.overrides}",
         *([f"map:={map_yaml}"] if map_yaml is not None else []),
     ]
-    train = [*common, f"episodes:={args.episodes}", f"out:={run}", f"takeover_distance:={arm_takeover(arm)}"]
+    train = [
+        *common,
+        f"episodes:={args.episodes}",
+        f"out:={run}",
+        f"takeover_distance:={arm_takeover(arm, args.takeover_distance)}",
+    ]
     train += ["resume:=true", *(["record:=true"] if args.record else [])]
     started = time.monotonic()
     code = roslaunch(train, port, run / "launch.log", args.timeout)
@@ -155,7 +163,7 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
     return AssistRun(
         seed=seed,
         episodes=args.episodes,
-        takeover_distance=arm_takeover(arm),
+        takeover_distance=arm_takeover(arm, args.takeover_distance),
         noise=args.noise,
         method=args.method,
         localization=LOCALIZATION[args.map_source],
@@ -236,6 +244,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
     p.add_argument(
+        "--takeover-distance",
+        type=float,
+        help="m: the DQL + DWA arm's takeover distance (default: config/dwa.yaml's, the paper's 0.17)",
+    )
+    p.add_argument(
         "--dwa-overrides", default="{}", help="in-process: YAML mapping over config/dwa.yaml (an arbiter variant)"
     )
     p.add_argument("--record", action="store_true", help="graph: record a bag of every run")
@@ -247,6 +260,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.error("--map-source truth: only with --backend inprocess (the graph has no perfect localization)")
     if args.seeds < 1 or args.episodes < 1 or args.jobs < 1 or args.eval_episodes < 0:
         p.error("--seeds, --episodes and --jobs: expected >= 1, --eval-episodes >= 0")
+    if args.takeover_distance is not None and not (0.0 < args.takeover_distance < 3.5):
+        p.error(f"--takeover-distance: expected a distance in (0, 3.5) m, got {args.takeover_distance}")
     for option in ("overrides", "dwa_overrides"):
         text = getattr(args, option)
         try:
@@ -317,7 +332,7 @@ def main(argv: list[str] | None = None) -> int:
         "seeds": args.seeds,
         "backend": args.backend,
         "method": args.method,
-        "takeover_distance": {arm: arm_takeover(arm) for arm in args.arms},
+        "takeover_distance": {arm: arm_takeover(arm, args.takeover_distance) for arm in args.arms},
         "localization": LOCALIZATION[args.map_source],
         "map": None if map_yaml is None else str(map_yaml),
         "reset": "drive home (DWA), teleport when it fails",

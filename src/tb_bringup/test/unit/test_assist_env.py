@@ -162,3 +162,20 @@ def test_an_arbiter_variant_reaches_the_run_and_a_bad_key_is_named(tmp_path, cap
     with pytest.raises(SystemExit):
         fig6_main(["--backend", "graph", "--dwa-overrides", "{release_scans: 3}", "--out", str(tmp_path)])
     assert "--dwa-overrides: only with --backend inprocess" in capsys.readouterr().err
+
+
+def test_a_takeover_distance_variant_reaches_the_assisted_arm_and_its_evaluation(tmp_path, capsys):
+    out = tmp_path / "fig6"
+    args = ["--backend", "inprocess", "--noise", "none", "--seeds", "1", "--episodes", "1", "--eval-episodes", "1"]
+    args += ["--map-source", "world", "--jobs", "1", "--out", str(out), "--takeover-distance", "0.2"]
+    args += ["--overrides", "{task: {max_steps: 25}, learner: {replay_capacity: 5000}}"]
+    assert fig6_main(args) == 0
+    summary = json.loads((out / "fig6_summary.json").read_text())
+    assert summary["protocol"]["takeover_distance"] == {"dql_dwa": 0.2, "dql": 0.0}
+    run = json.loads((out / "dql_dwa" / "seed_0" / "run.json").read_text())
+    assert run["run"]["takeover_distance"] == 0.2
+    with pytest.raises(SystemExit) as exc:
+        fig6_main(["--takeover-distance", "-0.1", "--out", str(tmp_path)])
+    assert exc.value.code == 2 and "--takeover-distance: expected a distance in (0, 3.5) m, got -0.1" in (
+        capsys.readouterr().err
+    )
