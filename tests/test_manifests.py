@@ -30,6 +30,7 @@ ROSDEP_KEYS = {
     "hypothesis": "python3-hypothesis",
     "pytest": "python3-pytest",
     "PIL": "python3-pil",
+    "tensorboard": "python3-tensorboard-pip",
 }
 # Part of a declared package rather than a package of its own.
 PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin"}

@@ -20,6 +20,7 @@
   <exec_depend>actionlib</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>python3-torch</exec_depend>
+  <exec_depend>python3-tensorboard-pip</exec_depend>  <!-- torch.utils.tensorboard: scalars per episode -->
   <!-- tb_stage_sim also at run time for ~goal_source: world (simulation only; imported where it is chosen) -->
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -52,3 +52,4 @@ run:
   max_interruptions: 20   # episodes in a row a restarting node (ROS graph) may interrupt before training stops
   greedy_every: 0         # episodes between greedy evaluation rounds (greedy.csv); 0: none
   greedy_episodes: 20     # episodes per round, epsilon 0, no learning
+  tensorboard: true       # TensorBoard scalars beside metrics.csv (tensorboard --logdir OUT)

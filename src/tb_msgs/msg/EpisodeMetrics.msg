@@ -17,5 +17,6 @@ uint64 env_steps
 uint32 assisted_steps     # steps driven by another controller (DWA arbiter); 0 without one
 uint32 takeovers          # times that controller took over from the DQN (runs of assisted steps)
 uint32 assisted_goals     # goals reached on steps that controller drove
+float64 mean_max_q       # the largest Q-value averaged over the episode's greedy steps (NaN: none greedy)
 string method
 int64 seed

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import torch
 from torch import nn
@@ -27,6 +29,7 @@ class DQNAgent:
             self.optimizer = torch.optim.Adam(self.q.parameters(), lr=config.learning_rate)
         self.loss_fn = nn.MSELoss() if config.loss == "mse" else nn.SmoothL1Loss()
         self.updates = 0
+        self.last_max_q = math.nan
         self._obs = torch.zeros(1, obs_dim)
         # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
         self.fused = (
@@ -38,17 +41,25 @@ class DQNAgent:
         )
 
     @torch.no_grad()
-    def greedy(self, obs: np.ndarray) -> int:
+    def q_values(self, obs: np.ndarray) -> np.ndarray:
         if self.fused is not None:
-            return self.fused.greedy(obs)
+            return self.fused.q_values(obs)
         self._obs[0] = torch.from_numpy(obs)
         self.q.eval()  # acting never uses dropout
-        return int(self.q(self._obs).argmax(dim=1).item())
+        return self.q(self._obs)[0].numpy()
+
+    def greedy(self, obs: np.ndarray) -> int:
+        return int(np.argmax(self.q_values(obs)))  # the first of equal maxima, as torch's argmax
 
     def act(self, obs: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
+        """ε-greedy; `last_max_q` is the largest Q-value of a greedy choice, NaN after a random one (which computes
+        none: ROBOTIS's agent reports 0 there)."""
+        self.last_max_q = math.nan
         if rng.random() < epsilon:
             return int(rng.integers(self.n_actions))
-        return self.greedy(obs)
+        q = self.q_values(obs)
+        self.last_max_q = float(q.max())
+        return int(np.argmax(q))
 
     def update(
         self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray

@@ -105,6 +105,7 @@ class RunConfig:
     # episodes with ε = 0 in an environment of its own, without learning (greedy.csv; not in the training metrics)
     greedy_every: int = field(default=0, metadata=constraint(lambda x: x >= 0, ">= 0 (episodes; 0: never)"))
     greedy_episodes: int = field(default=20, metadata=constraint(positive, "a positive integer"))
+    tensorboard: bool = True  # TensorBoard scalars per episode beside metrics.csv
 
 
 @dataclass(frozen=True)

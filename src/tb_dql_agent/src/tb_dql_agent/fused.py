@@ -79,8 +79,11 @@ class FusedUpdate:
         self.squares = [state[p]["square_avg"].numpy() for p in self.params]
         self.steps = [state[p]["step"] for p in self.params]
 
+    def q_values(self, obs: np.ndarray) -> np.ndarray:
+        return forward(self.q_layers, obs)
+
     def greedy(self, obs: np.ndarray) -> int:
-        return int(np.argmax(forward(self.q_layers, obs)))
+        return int(np.argmax(self.q_values(obs)))
 
     def _dropout_mask(self, shape: tuple[int, int]) -> np.ndarray:
         if self._mask is None or tuple(self._mask.shape) != shape:

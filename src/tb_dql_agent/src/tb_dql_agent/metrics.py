@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import io
+import math
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -32,6 +33,7 @@ class EpisodeMetrics:
     assisted_steps: int = 0  # steps another controller drove (DWA arbiter)
     takeovers: int = 0  # times another controller took over from the DQN (runs of assisted steps)
     assisted_goals: int = 0  # goals reached on steps another controller drove
+    mean_max_q: float = math.nan  # the largest Q-value, averaged over the episode's greedy steps (NaN: none)
 
 
 FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]

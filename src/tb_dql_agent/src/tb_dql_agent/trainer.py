@@ -30,6 +30,7 @@ from tb_dql_agent.exploration import (
 from tb_dql_agent.metrics import EpisodeMetrics, append_metrics_row, write_metrics_csv
 from tb_dql_agent.replay import ReplayBuffer
 from tb_dql_agent.task import GoalSampler, NavigationTask
+from tb_dql_agent.tensorboard import ScalarLog
 
 
 def make_exploration(cfg: ExplorationConfig) -> Exploration:
@@ -118,9 +119,13 @@ class Trainer:
         assigned = 1
         episode_return = 0.0
         loss_sum, updates = torch.zeros(()), 0
+        max_q_sum, greedy_steps = 0.0, 0
         continues = False
         while True:
             action = self.agent.act(obs, eps, self.rng)
+            if not math.isnan(self.agent.last_max_q):
+                max_q_sum += self.agent.last_max_q
+                greedy_steps += 1
             step = self.env.step(action)
             # One action for the step's reward, violation streak and transition: the DQN's choice, or on a step the
             # DWA drove the one learner.assisted_replay credits (by default what ran; None: nothing is stored).
@@ -191,6 +196,7 @@ class Trainer:
             assisted_steps=assisted,
             takeovers=takeovers,
             assisted_goals=assisted_goals,
+            mean_max_q=max_q_sum / greedy_steps if greedy_steps else math.nan,
         )
         self.metrics.append(m)
         return m
@@ -261,7 +267,8 @@ def train(
 
     init_from: start from another run's networks (a simulation checkpoint on the robot) with this run's own
     episode counter, ε and replay; ignored when resuming this run's checkpoint.
-    greedy: evaluation rounds every run.greedy_every episodes, into greedy.csv."""
+    greedy: evaluation rounds every run.greedy_every episodes, into greedy.csv.
+    With run.tensorboard, each episode's scalars also go to an event file in out_dir."""
     cfg = trainer.config.run
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt, csv_path, greedy_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv", out_dir / "greedy.csv"
@@ -275,24 +282,32 @@ def train(
     if greedy is not None:
         greedy.write(greedy_path)
     started = time.monotonic()
+    scalars = ScalarLog(out_dir, trainer.episode) if cfg.tensorboard else None
 
     def save() -> None:
         save_checkpoint(trainer.state_dict(cfg.save_replay), ckpt)
 
-    while trainer.episode < cfg.episodes:
-        m = trainer.run_episode()
-        if m is None:  # stop requested: the unfinished episode is dropped, what it learned is kept
-            break
-        append_metrics_row(m, csv_path)
-        if on_episode:
-            on_episode(m)
-        if greedy is not None and greedy.due(m.episode):
-            greedy.play(trainer.agent, m.episode)
-            greedy.write(greedy_path)
-        if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
-            save()
-        if trainer.stop_requested:
-            break
+    try:
+        while trainer.episode < cfg.episodes:
+            began = time.monotonic()
+            m = trainer.run_episode()
+            if m is None:  # stop requested: the unfinished episode is dropped, what it learned is kept
+                break
+            append_metrics_row(m, csv_path)
+            if scalars is not None:
+                scalars.episode(m, time.monotonic() - began)
+            if on_episode:
+                on_episode(m)
+            if greedy is not None and greedy.due(m.episode):
+                greedy.play(trainer.agent, m.episode)
+                greedy.write(greedy_path)
+            if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
+                save()
+            if trainer.stop_requested:
+                break
+    finally:
+        if scalars is not None:
+            scalars.close()
     save()
     trainer.wall_time = time.monotonic() - started
     return trainer.metrics
