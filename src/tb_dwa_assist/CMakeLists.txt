@@ -21,6 +21,8 @@ add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/wi
 target_include_directories(tb_dwa_core PUBLIC include)
 # The core is ours alone, so every warning is an error there (ROS headers in the node are not held to it).
 target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Nothing interposes the core's functions: let the compiler inline them within a file (-fPIC forbids it otherwise).
+target_compile_options(tb_dwa_core PRIVATE -fno-semantic-interposition)
 
 # The node and its message and parameter translations: ROS-side, kept out of the core.
 add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/tf_poses.cpp)

@@ -33,11 +33,6 @@ Grid Grid::fromOccupancy(int width, int height, double resolution, Point origin,
   return g;
 }
 
-Cell Grid::toCell(Point p) const {
-  return {static_cast<int>(std::floor((p.x - origin_.x) / resolution_)),
-          static_cast<int>(std::floor((p.y - origin_.y) / resolution_))};
-}
-
 Point Grid::toWorld(Cell c) const {
   return {origin_.x + (c.x + 0.5) * resolution_, origin_.y + (c.y + 0.5) * resolution_};
 }
@@ -52,7 +47,25 @@ std::vector<float> Grid::distanceField() const {
   const double far = 1e12;
   const int w = width_, h = height_;
   std::vector<double> f(static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < f.size(); ++i) f[i] = cells_[i] ? 0.0 : far;
+  // Columns: on a 0/1 grid the lower envelope is the squared distance to the nearest occupied cell of the column
+  // (the intersections are exact half-integers), so two sweeps give the transform's values exactly, row by row.
+  const int none = std::numeric_limits<int>::max() / 4;
+  std::vector<int> above(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      above[i] = cells_[i] ? 0 : (y > 0 ? std::min(none, above[i - w] + 1) : none);
+    }
+  }
+  std::vector<int> below(w, none);
+  for (int y = h - 1; y >= 0; --y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      below[x] = cells_[i] ? 0 : std::min(none, below[x] + 1);
+      const int d = std::min(above[i], below[x]);
+      f[i] = d >= none ? far : double(d) * d;
+    }
+  }
   const int n_max = std::max(w, h);
   std::vector<double> line(n_max), out(n_max), z(n_max + 1);
   std::vector<int> v(n_max);
@@ -80,11 +93,6 @@ std::vector<float> Grid::distanceField() const {
       out[q] = d * d + line[v[k]];
     }
   };
-  for (int x = 0; x < w; ++x) {
-    for (int y = 0; y < h; ++y) line[y] = f[y * w + x];
-    transform1d(h);
-    for (int y = 0; y < h; ++y) f[y * w + x] = out[y];
-  }
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) line[x] = f[y * w + x];
     transform1d(w);

@@ -59,16 +59,6 @@ void ObstacleField::build() {
   if (any_) dist_ = grid_.distanceField();
 }
 
-double ObstacleField::distance(Point p) const {
-  if (!any_) return radius_;
-  const Cell c = grid_.toCell(p);
-  if (!grid_.inside(c)) return radius_;
-  // The query point and the obstacle's edge are each up to half a cell diagonal from the cell centres the field
-  // measures between: report the conservative (smaller) distance.
-  const double d = dist_[c.y * grid_.width() + c.x] - 1.4143 * grid_.resolution();
-  return std::max(0.0, std::min(d, radius_));
-}
-
 double ObstacleField::raw(Cell c) const {
   if (!grid_.inside(c)) return radius_;
   return dist_[c.y * grid_.width() + c.x];

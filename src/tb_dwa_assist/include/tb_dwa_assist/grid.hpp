@@ -1,6 +1,7 @@
 // A 0/1 occupancy grid (1 = occupied) with world <-> cell conversion, inflation and a Euclidean distance field.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,7 +33,11 @@ class Grid {
   bool empty() const { return cells_.empty(); }
 
   bool inside(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
-  Cell toCell(Point p) const;
+  // Inline: the DWA asks it for every arc sample.
+  Cell toCell(Point p) const {
+    return {static_cast<int>(std::floor((p.x - origin_.x) / resolution_)),
+            static_cast<int>(std::floor((p.y - origin_.y) / resolution_))};
+  }
   Point toWorld(Cell c) const;  // cell centre
   bool occupied(Cell c) const { return !inside(c) || cells_[index(c)] != 0; }
   void set(Cell c, bool occupied);

@@ -1,6 +1,7 @@
 // What the DWA avoids: occupied map cells and the current scan's points, as a local distance field around the robot.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "tb_dwa_assist/geometry.hpp"
@@ -21,8 +22,17 @@ class ObstacleField {
   void addPoints(const std::vector<Point>& points);
   void build();  // compute the distance field; call after adding
 
-  // Distance (m) from p to the closest obstacle; `radius` when none is in the window or p is outside it.
-  double distance(Point p) const;
+  // Distance (m) from p to the closest obstacle; `radius` when none is in the window or p is outside it. Inline: the
+  // DWA asks it twice for every arc sample.
+  double distance(Point p) const {
+    if (!any_) return radius_;
+    const Cell c = grid_.toCell(p);
+    if (!grid_.inside(c)) return radius_;
+    // The query point and the obstacle's edge are each up to half a cell diagonal from the cell centres the field
+    // measures between: report the conservative (smaller) distance.
+    const double d = dist_[c.y * grid_.width() + c.x] - 1.4143 * grid_.resolution();
+    return std::max(0.0, std::min(d, radius_));
+  }
   // Unit vector pointing away from the closest obstacle at p (central differences); zero where the field is flat.
   Point awayFrom(Point p) const;
   double radius() const { return radius_; }
