@@ -35,18 +35,25 @@ TEST(Grid, DistanceFieldIsEuclidean) {
   const auto d = g.distanceField();
   EXPECT_NEAR(d[10 * 50 + 13], 0.3, 1e-6);
   EXPECT_NEAR(d[14 * 50 + 13], 0.5, 1e-6);  // 3-4-5
-  // Against brute force on a cluttered grid.
-  Grid r(40, 30, 0.05, {0, 0});
-  for (int i = 0; i < 40; ++i) r.set({(i * 7) % 40, (i * 11) % 30}, true);
-  for (int x = 0; x < 40; ++x) r.set({x, 0}, true);
-  const auto dr = r.distanceField();
-  for (int y = 0; y < 30; ++y) {
-    for (int x = 0; x < 40; ++x) {
-      double best = 1e9;
-      for (int yy = 0; yy < 30; ++yy)
-        for (int xx = 0; xx < 40; ++xx)
-          if (r.occupied({xx, yy})) best = std::min(best, 0.05 * std::hypot(x - xx, y - yy));
-      ASSERT_NEAR(dr[y * 40 + x], best, 1e-5) << x << "," << y;
+  // Exactly the brute-force value (the squared distances are integers), on a cluttered grid and on one whose columns
+  // are mostly empty (the column pass then has nothing to measure from).
+  Grid cluttered(40, 30, 0.05, {0, 0});
+  for (int i = 0; i < 40; ++i) cluttered.set({(i * 7) % 40, (i * 11) % 30}, true);
+  for (int x = 0; x < 40; ++x) cluttered.set({x, 0}, true);
+  Grid sparse(37, 23, 0.05, {0, 0});
+  sparse.set({3, 20}, true);
+  sparse.set({30, 2}, true);
+  for (const Grid* r : {&cluttered, &sparse}) {
+    const auto dr = r->distanceField();
+    const int w = r->width(), h = r->height();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        int best = 1 << 30;
+        for (int yy = 0; yy < h; ++yy)
+          for (int xx = 0; xx < w; ++xx)
+            if (r->occupied({xx, yy})) best = std::min(best, (x - xx) * (x - xx) + (y - yy) * (y - yy));
+        ASSERT_EQ(dr[y * w + x], static_cast<float>(std::sqrt(double(best)) * 0.05)) << x << "," << y;
+      }
     }
   }
   const Grid inflated = g.inflated(0.25);
