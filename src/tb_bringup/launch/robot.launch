@@ -24,8 +24,11 @@
   <arg name="respawn" default="false"
        doc="restart SLAM, the arbiter and the agent if one dies; the agent then resumes its run from out (docs/reliability.md)"/>
   <arg name="use_sim_time" default="false" doc="true only when the bringup is a simulator or a bag with /clock"/>
+  <arg name="static_tf" default="true"
+       doc="publish the Burger's base_footprint -> base_link -> base_scan (the URDF's offsets); false when the robot already runs robot_state_publisher"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
+  <node if="$(arg static_tf)" pkg="tb_bringup" type="burger_tf" name="burger_tf" output="screen"/>
   <group if="$(eval arg('map') == '')">
     <include file="$(find tb_slam)/launch/slam.launch">
       <arg name="particles" value="$(arg particles)"/>

@@ -10,6 +10,7 @@ from pathlib import Path
 import rosgraph
 import rospy
 import rostest
+import tf2_ros
 from agent_wait import wait_for_episodes
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
@@ -42,6 +43,14 @@ class TestRobotLaunch(unittest.TestCase):
 
         publishers = dict(master.getSystemState()[0])
         self.assertEqual(publishers.get("/cmd_vel"), ["/dwa_arbiter"], "the arbiter must be the only /cmd_vel source")
+        # The stand-in publishes no base_footprint -> base_link -> base_scan, as turtlebot3_robot.launch: robot.launch
+        # does, with the URDF's offsets (SLAM above could not have placed a scan otherwise).
+        self.assertEqual(publishers.get("/tf_static"), ["/burger_tf"])
+        buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buffer)
+        scan = buffer.lookup_transform("base_footprint", "base_scan", rospy.Time(0), rospy.Duration(5.0))
+        t = scan.transform.translation
+        self.assertEqual((round(t.x, 6), round(t.y, 6), round(t.z, 6)), (-0.032, 0.0, 0.182))
         self.assertNotIn("/stage_sim/collision", publishers)
 
         self.assertGreaterEqual(len(goals), 2)

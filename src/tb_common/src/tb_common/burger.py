@@ -7,3 +7,11 @@ MAX_ANGULAR = 2.84  # rad/s
 # base_footprint -> base_link, and base_link -> base_scan (the LDS mount)
 BASE_LINK_Z = 0.010
 SCAN_X, SCAN_Y, SCAN_Z = -0.032, 0.0, 0.172
+
+
+def static_transforms(
+    base: str = "base_footprint", base_link: str = "base_link", scan: str = "base_scan"
+) -> list[tuple[str, str, tuple[float, float, float]]]:
+    """The URDF's fixed joints as (parent, child, translation): what robot_state_publisher publishes for a Burger
+    (base_joint and scan_joint; both without rotation)."""
+    return [(base, base_link, (0.0, 0.0, BASE_LINK_Z)), (base_link, scan, (SCAN_X, SCAN_Y, SCAN_Z))]

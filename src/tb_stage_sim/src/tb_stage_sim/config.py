@@ -98,6 +98,9 @@ class SimNodeConfig:
     cmd_vel_timeout: float = field(default=0.5, metadata=constraint(non_negative, ">= 0 (s)"))
     # false: exactly a robot's bringup interface (no reset/teleport/set_goal, no contact topic)
     services: bool = True
+    # base_footprint -> base_link -> base_scan on /tf_static; false: as ROBOTIS's turtlebot3_robot.launch, which
+    # leaves them to robot_state_publisher (turtlebot3_remote.launch)
+    static_tf: bool = True
     world_frame: str = "world"
     odom_frame: str = "odom"
     base_frame: str = "base_footprint"

@@ -62,7 +62,6 @@ class StageSimNode:
         self.scan_pub = rospy.Publisher("scan", numpy_msg(LaserScan), queue_size=5, latch=latch)
         self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=5, latch=latch)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=20)
-        self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         self.truth_pub = rospy.Publisher("~ground_truth", Odometry, queue_size=5, latch=latch)
         # services:=false leaves exactly a robot's bringup interface, so robot launch files are tested against it.
         self.services = node_config.services
@@ -74,7 +73,9 @@ class StageSimNode:
             rospy.Service("~teleport", Teleport, self.on_teleport)
             rospy.Service("~set_goal", SetGoal, self.on_set_goal)
         self.scan_msg = self._scan_template()
-        self.publish_static_tf()
+        if node_config.static_tf:
+            self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+            self.publish_static_tf()
         with self.lock:
             self.publish_observation()
         rospy.Subscriber(
