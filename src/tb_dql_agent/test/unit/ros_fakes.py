@@ -28,6 +28,7 @@ def scan(t: float, beams: int = BEAMS, value: float = 1.0) -> LaserScan:
     msg = LaserScan()
     msg.header.stamp, msg.header.frame_id = stamp(t), "base_scan"
     msg.ranges = [value] * beams
+    msg.angle_min, msg.angle_increment = 0.0, 2 * math.pi / max(beams, 1)  # a full turn, as the LDS-01 and LDS-02
     return msg
 
 

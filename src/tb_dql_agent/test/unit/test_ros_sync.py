@@ -4,8 +4,9 @@ paired with, which scans are dropped, when the episode is interrupted."""
 import threading
 import time
 
+import numpy as np
 import pytest
-from ros_fakes import contact, decision, odom, scan, stamp
+from ros_fakes import BEAMS, contact, decision, odom, scan, stamp
 
 from tb_common.stamps import Order
 from tb_dql_agent.env import EpisodeInterruptedError
@@ -93,10 +94,19 @@ def test_a_scan_from_a_dead_clock_far_ahead_is_dropped():
     assert s.scan.header.stamp == stamp(5.0)
 
 
-def test_a_scan_of_the_wrong_size_is_dropped():
+def test_scans_of_any_beam_count_become_the_states_beams_and_a_bad_layout_is_dropped():
     s = streams()
-    assert s.on_scan(scan(1.0, beams=359), stamp(1.0)) is None
-    assert s.scan is None
+    for i, beams in enumerate((231, 259, 244)):  # an LDS-02: a different count every scan
+        t = 1.0 + 0.2 * i
+        s.on_odom(odom(t))
+        assert s.on_scan(scan(t, beams=beams, value=0.5), stamp(t)) is Order.NEW
+        obs = s.observation_after(stamp(t - 0.1), after_step=False)
+        assert obs.ranges.shape == (BEAMS,) and np.all(obs.ranges == np.float32(0.5))
+    no_increment = scan(2.0)
+    no_increment.angle_increment = 0.0
+    assert s.on_scan(no_increment, stamp(2.0)) is None
+    assert s.on_scan(scan(2.0, beams=0), stamp(2.0)) is None
+    assert s.scan.header.stamp == stamp(1.4)
 
 
 def test_a_clock_that_went_back_interrupts_the_episode_and_forgets_the_old_clocks_messages():

@@ -181,3 +181,18 @@ def test_arbitration_drives_home_step_by_step():
         a.drive_home_step(home, elapsed=math.nan, **sensing(3.4))
     with pytest.raises(ValueError, match="ranges: expected a non-empty 1-D array"):
         a.decide(dqn=(0.0, 0.0), **{**sensing(3.4), "ranges": np.zeros((2, 3), dtype=np.float32)})
+
+
+def test_the_arbiter_takes_lds02_scans_whose_beam_count_changes_every_scan():
+    a = dwa.Arbitration(dwa.ArbiterParams())
+    for i, n in enumerate((231, 259, 244, 237)):
+        angles = 2 * math.pi / n * np.arange(n)
+        c = np.cos(angles)  # a wall 0.16 m ahead of the LiDAR
+        ranges = np.where(c > 0.05, np.minimum(3.5, 0.16 / np.maximum(c, 1e-9)), 3.5).astype(np.float32)
+        d = a.decide(
+            pose=(0.0, 0.0, 0.0), current=(0.0, 0.0), ranges=ranges, angle_min=0.0, angle_increment=2 * math.pi / n,
+            range_min=0.12, range_max=3.5, now=0.2 * i, dqn=(0.15, 0.0),
+        )  # fmt: skip
+        assert d["closest"] == pytest.approx(0.16, abs=1e-6)
+        assert d["controller"] in ("dwa", "recovery") and d["v"] <= 0.0  # never on into the wall
+    assert a.takeovers == 1 and a.dwa_steps == 4

@@ -8,6 +8,7 @@ from tb_slam.gmapping import GridSlam
 from tb_slam.grid import GridSpec, cells_from_grid
 from tb_stage_sim.config import SimConfig
 from tb_stage_sim.driver import MAZE_TOUR, WaypointFollower
+from tb_stage_sim.lidar import Lidar
 from tb_stage_sim.raster import rasterize
 from tb_stage_sim.simulator import Simulator
 
@@ -85,3 +86,30 @@ def test_a_filter_without_its_trajectory_keeps_no_history_and_the_same_estimate(
     assert len(a._tree) == a.updates > 5 and b._tree == []
     with pytest.raises(ValueError, match="keep_trajectory"):
         b.best_trajectory()
+
+
+def test_localization_takes_lds02_scans_whose_beam_count_changes_every_scan(maze, stress):
+    # The LDS-02 publishes 230-260 beams a scan, 2 pi / n apart: each scan here is cast at its own count.
+    truth, _, spec = _truth(maze)
+    sim = Simulator(maze, stress, seed=3)
+    lidar = stress.lidar
+    slam = GridSlam(
+        CONFIG, sensor=(lidar.mount_x, lidar.mount_y, 0.0), seed=3, static_map=(cells_from_grid(truth), spec),
+        initial_pose=(0.0, 0.0, 0.0),
+    )  # fmt: skip
+    rng = np.random.default_rng(3)
+    follower = WaypointFollower(MAZE_TOUR[:6], linear=0.15)
+    errors, counts = [], set()
+    while not follower.done:
+        n = int(rng.integers(230, 261))
+        counts.add(n)
+        lds02 = Lidar(dataclasses.replace(lidar, beams=n))
+        p, o = sim.pose, sim.odom_pose
+        ranges = lds02.measure(p.x, p.y, p.yaw, maze, rng)
+        slam.process((o.x, o.y, o.yaw), sim.time, slam.beams(ranges, 0.0, 2 * np.pi / n, lidar.range_min, 3.5))
+        m2o = slam.map_to_odom()
+        c, s = np.cos(m2o[2]), np.sin(m2o[2])
+        errors.append(np.hypot(m2o[0] + c * o.x - s * o.y - p.x, m2o[1] + s * o.x + c * o.y - p.y))
+        sim.step(*follower.command(p.x, p.y, p.yaw))
+    assert len(counts) > 20 and slam.updates > 10
+    assert np.sqrt(np.mean(np.square(errors[10:]))) < 0.05

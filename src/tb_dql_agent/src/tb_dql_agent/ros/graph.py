@@ -87,8 +87,11 @@ class _ScanInput:
         arrival = self.streams.on_scan(msg, rospy.Time.now())
         t = msg.header.stamp.to_sec()
         if arrival is None:
-            n = len(msg.ranges)
-            rospy.logerr_throttle(5.0, f"/scan: expected {self.streams.beams} ranges, got {n}; message dropped")
+            rospy.logerr_throttle(
+                5.0,
+                f"/scan: {len(msg.ranges)} ranges, angle_min {msg.angle_min}, angle_increment {msg.angle_increment}: "
+                "expected at least one range and a finite non-zero increment; message dropped",
+            )
         elif arrival is Order.AHEAD:
             # buffered on the connection of a simulator that died, dated on its clock
             rospy.logwarn_throttle(5.0, f"/scan at {t:.3f} is ahead of the clock; dropped")

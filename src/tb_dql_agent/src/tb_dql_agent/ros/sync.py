@@ -16,12 +16,17 @@ from sensor_msgs.msg import LaserScan
 
 from tb_common.ros.clock import stamp_order
 from tb_common.stamps import Order
+from tb_dql_agent.beams import BeamResampler
 from tb_dql_agent.env import EpisodeInterruptedError
-from tb_dql_agent.observation import ObservationError
 from tb_msgs.msg import ArbiterState, Collision
 
 ODOM_KEPT = 21  # odometry runs faster than the scan on a robot: enough to cover one scan period
 STAMPED_KEPT = 100  # contacts and decisions by stamp, oldest dropped first
+
+
+def layout_ok(msg: LaserScan) -> bool:
+    inc = msg.angle_increment
+    return len(msg.ranges) > 0 and math.isfinite(msg.angle_min) and math.isfinite(inc) and inc != 0.0
 
 
 @dataclass(frozen=True)
@@ -38,6 +43,7 @@ class StreamSync:
         self, beams: int, contacts: bool, arbiter: bool, step_timeout: float = 10.0, pair_timeout: float = 1.0
     ):
         self.beams, self.use_contacts, self.use_arbiter = beams, contacts, arbiter
+        self.resample = BeamResampler(beams)  # any LiDAR's layout (an LDS-02's changes every scan) onto the state's
         self.step_timeout, self.pair_timeout = step_timeout, pair_timeout
         self.decision_timeout = 1.0
         self.cond = threading.Condition()
@@ -50,9 +56,10 @@ class StreamSync:
 
     # --- input, from the subscribers' threads --------------------------------------------------------------------
     def on_scan(self, msg: LaserScan, now: rospy.Time) -> Order | None:
-        """Take a scan unless it is late or from a clock that is gone; None: wrong beam count, dropped. A scan from
-        a clock that went back interrupts the episode waiting for it."""
-        if len(msg.ranges) != self.beams:
+        """Take a scan unless it is late or from a clock that is gone; None: a layout no state can be made of (no
+        ranges, a zero or non-finite angle increment), dropped. A scan from a clock that went back interrupts the
+        episode waiting for it."""
+        if not layout_ok(msg):
             return None
         with self.cond:
             arrival = stamp_order(msg.header.stamp, None if self.scan is None else self.scan.header.stamp, now)
@@ -129,9 +136,7 @@ class StreamSync:
             odom = next((o for o in self.odom if o.header.stamp >= t), self.odom[-1])
             collided = self.contacts.get(t.to_nsec(), False)
         self.last_stamp = t
-        ranges = np.asarray(scan.ranges, dtype=np.float32)
-        if ranges.shape != (self.beams,):
-            raise ObservationError(f"/scan: expected {self.beams} ranges, got {ranges.shape}")
+        ranges = self.resample(np.asarray(scan.ranges, dtype=np.float32), scan.angle_min, scan.angle_increment)
         return Observation(ranges, odom, collided, t, ok)
 
     def decision(self, stamp: rospy.Time) -> ArbiterState | None:
