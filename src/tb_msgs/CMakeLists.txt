@@ -3,7 +3,7 @@ project(tb_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs actionlib_msgs)
 
-add_message_files(FILES Collision.msg EpisodeMetrics.msg ArbiterState.msg DwaCandidates.msg)
+add_message_files(FILES Collision.msg EpisodeMetrics.msg ArbiterState.msg DwaCandidates.msg AgentStep.msg)
 add_service_files(FILES Teleport.srv SetGoal.srv)
 add_action_files(FILES DriveHome.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)

@@ -16,6 +16,7 @@
   <arg name="respawn" default="false" doc="restart the agent if it dies; with resume:=true it continues the run"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {learner: {replay_capacity: 50000}}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
+  <arg name="robotis_topics" default="false" doc="also /get_action and /result as turtlebot3_dqn publishes them"/>
   <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
   <arg name="view_period" default="2.0"/>
   <arg name="bag" default="$(arg out)/run.bag" doc="where record:=true writes the bag"/>
@@ -40,6 +41,7 @@
     <arg name="required" value="$(arg required)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="overrides" value="$(arg overrides)"/>
+    <arg name="robotis_topics" value="$(arg robotis_topics)"/>
   </include>
   <include if="$(arg view)" file="$(find tb_bringup)/launch/live_view.launch">
     <arg name="out" value="$(arg out)/view"/>

@@ -15,6 +15,7 @@
   <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind the arbiter)"/>
   <arg name="arbiter_state_topic" default="$(eval '/dwa/state' if arg('cmd_vel_topic') == '/dql/cmd_vel' else '')"/>
   <arg name="required" default="true" doc="shut the launch down when training ends"/>
+  <arg name="robotis_topics" default="false" doc="also /get_action and /result as turtlebot3_dqn publishes them (its result_graph.launch)"/>
   <arg name="respawn" default="false" doc="restart the agent if it dies (with resume:=true it continues the run)"/>
   <arg name="goal_source" default="world" doc="world (the simulated world's free space), list (~goals) or map (/map)"/>
   <arg name="params" default="" doc="YAML of further node parameters (config/robot.yaml on a robot)"/>
@@ -43,6 +44,7 @@
     <param name="reset" value="$(arg reset)"/>
     <param name="pose_frame" value="$(arg pose_frame)"/>
     <param name="arbiter_state_topic" value="$(arg arbiter_state_topic)"/>
+    <param name="robotis_topics" value="$(arg robotis_topics)"/>
     <param name="goal_source" value="$(arg goal_source)"/>
     <!-- A respawned agent that finds its run complete must not exit (roslaunch would start it again). -->
     <param name="on_done" value="$(eval 'wait' if str(arg('respawn')).lower() == 'true' else 'exit')"/>

@@ -36,6 +36,20 @@ class EpisodeMetrics:
     mean_max_q: float = math.nan  # the largest Q-value, averaged over the episode's greedy steps (NaN: none)
 
 
+@dataclass(frozen=True)
+class StepRecord:
+    """One step, for a live view of the run (ROBOTIS's /get_action: action, score, reward)."""
+
+    episode: int
+    step: int
+    action: int  # the DQN's choice
+    credited: int  # the action stored with the step's reward; -1: none (a DWA command no action expresses)
+    assisted: bool  # another controller (the DWA arbiter) drove the step
+    reward: float
+    episode_return: float  # the return so far
+    max_q: float  # the largest Q-value when the action was greedy; NaN when it was random
+
+
 FIELDS = [f.name for f in dataclasses.fields(EpisodeMetrics)]
 # Fields a CSV, bag or checkpoint recorded before they existed lacks; such a record reads them as this default.
 OPTIONAL_FIELDS = {

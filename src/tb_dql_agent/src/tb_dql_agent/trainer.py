@@ -27,7 +27,7 @@ from tb_dql_agent.exploration import (
     StaticDecay,
     ViolationCounter,
 )
-from tb_dql_agent.metrics import EpisodeMetrics, append_metrics_row, write_metrics_csv
+from tb_dql_agent.metrics import EpisodeMetrics, StepRecord, append_metrics_row, write_metrics_csv
 from tb_dql_agent.replay import ReplayBuffer
 from tb_dql_agent.task import GoalSampler, NavigationTask
 from tb_dql_agent.tensorboard import ScalarLog
@@ -82,6 +82,7 @@ class Trainer:
         self.stop_requested = False
         self.interrupted_episodes = 0  # played again after EpisodeInterruptedError (not in metrics)
         self.on_interrupt: Callable[[str], None] | None = None
+        self.on_step: Callable[[StepRecord], None] | None = None  # after every step (the ROS node publishes it)
         self.wall_time = 0.0  # seconds spent in train()
 
     @property
@@ -161,6 +162,19 @@ class Trainer:
                 if len(self.replay) >= cfg.learner.learning_starts:
                     loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
                     updates += 1
+            if self.on_step:
+                self.on_step(
+                    StepRecord(
+                        self.episode + 1,
+                        steps,
+                        action,
+                        -1 if credited is None else credited,
+                        step.assisted,
+                        reward,
+                        episode_return,
+                        self.agent.last_max_q,
+                    )
+                )
             obs = next_obs
             if outcome.done:
                 break

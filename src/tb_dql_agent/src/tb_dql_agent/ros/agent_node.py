@@ -12,18 +12,20 @@ from dataclasses import asdict
 from pathlib import Path
 
 import rospy
+from std_msgs.msg import Float32MultiArray
 
 from tb_common.config import ConfigError
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import TrainConfig
 from tb_dql_agent.goals import MapGoalSampler, PointGoalSampler, parse_points, world_goal_sampler
-from tb_dql_agent.metrics import EpisodeMetrics, write_metrics_csv
+from tb_dql_agent.metrics import EpisodeMetrics, StepRecord, write_metrics_csv
 from tb_dql_agent.ros.config import AgentNodeConfig, node_config
 from tb_dql_agent.ros.env import RosEnv
 from tb_dql_agent.ros.graph import connect_env, map_goals
 from tb_dql_agent.ros.map_goals import MapGoals
 from tb_dql_agent.task import GoalSampler
 from tb_dql_agent.trainer import Trainer, train
+from tb_msgs.msg import AgentStep
 from tb_msgs.msg import EpisodeMetrics as EpisodeMetricsMsg
 
 
@@ -61,11 +63,29 @@ def goal_sampler(node: AgentNodeConfig, config: TrainConfig) -> GoalSampler:
     return map_goals(node, make)
 
 
-class MetricsPublisher:
-    """Each episode's metrics on /dql/episode_metrics, and the status line a user watches a ROS run by."""
+class StepPublisher:
+    """Each step on /dql/step; with robotis_topics also as ROBOTIS's /get_action [action, score, reward]."""
 
-    def __init__(self) -> None:
+    def __init__(self, robotis_topics: bool) -> None:
+        self.pub = rospy.Publisher("/dql/step", AgentStep, queue_size=100)
+        self.robotis = rospy.Publisher("/get_action", Float32MultiArray, queue_size=100) if robotis_topics else None
+
+    def __call__(self, s: StepRecord) -> None:
+        msg = AgentStep(**asdict(s))
+        msg.header.stamp = rospy.Time.now()
+        self.pub.publish(msg)
+        if self.robotis is not None:
+            self.robotis.publish(Float32MultiArray(data=[s.action, s.episode_return, s.reward]))
+
+
+class MetricsPublisher:
+    """Each episode's metrics on /dql/episode_metrics, and the status line a user watches a ROS run by; with
+    robotis_topics also ROBOTIS's /result [score, max-Q] (theirs: the last step's max-Q; ours: the episode's mean over
+    its greedy steps)."""
+
+    def __init__(self, robotis_topics: bool = False) -> None:
         self.pub = rospy.Publisher("/dql/episode_metrics", EpisodeMetricsMsg, queue_size=100, latch=True)
+        self.robotis = rospy.Publisher("/result", Float32MultiArray, queue_size=100) if robotis_topics else None
         self.wall = time.monotonic()
         self.steps: int | None = None  # env steps at the start of this process's first episode
 
@@ -73,6 +93,8 @@ class MetricsPublisher:
         msg = EpisodeMetricsMsg(**asdict(m))
         msg.header.stamp = rospy.Time.now()
         self.pub.publish(msg)
+        if self.robotis is not None:
+            self.robotis.publish(Float32MultiArray(data=[m.episode_return, m.mean_max_q]))
         if self.steps is None:  # a resumed run counts from where it resumed
             self.steps = m.env_steps - m.steps
         wall = time.monotonic() - self.wall
@@ -94,7 +116,8 @@ class MetricsPublisher:
 
 
 def run(node: AgentNodeConfig, config: TrainConfig, trainer: Trainer, out: Path) -> None:
-    publish = MetricsPublisher()
+    publish = MetricsPublisher(node.robotis_topics)
+    trainer.on_step = StepPublisher(node.robotis_topics)
     if node.evaluate:
         trainer.load_state_dict(load_checkpoint(node.evaluate), node.evaluate, resume=False)
         out.mkdir(parents=True, exist_ok=True)

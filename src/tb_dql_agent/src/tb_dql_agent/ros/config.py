@@ -58,6 +58,9 @@ class AgentNodeConfig:
     ready_timeout: float = field(default=60.0, metadata=constraint(positive, "> 0 (s)"))  # wall s for the sensors
     step_timeout: float = field(default=10.0, metadata=constraint(positive, "> 0 (s)"))  # wall s for a step's scan
     stop_timeout: float = field(default=30.0, metadata=constraint(positive, "> 0 (s)"))  # wall s the arbiter may hold
+    # also ROBOTIS's topics for their result_graph / action_graph: /get_action [action, score, reward] per step and
+    # /result [score, mean max-Q] per episode (std_msgs/Float32MultiArray)
+    robotis_topics: bool = False
 
     @property
     def goals_frame(self) -> str:
