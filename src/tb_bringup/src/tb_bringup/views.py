@@ -18,7 +18,7 @@ from typing import TypeVar
 import numpy as np
 
 from tb_bringup.bags import METRICS_TOPIC, BagError, read_topic
-from tb_common.se2 import yaw_from_quaternion
+from tb_common.se2 import Pose, compose, yaw_from_quaternion
 from tb_stage_sim.errors import WorldError
 from tb_stage_sim.render import Occupancy, arc_points, render_scene
 from tb_stage_sim.world import load_world
@@ -110,6 +110,7 @@ class Recording:
     controllers: list[tuple[int, str]] = field(default_factory=list)  # the arbiter's, per command
     candidates: list[tuple[int, Candidates]] = field(default_factory=list)
     missing: list[str] = field(default_factory=list)  # optional topics the bag does not have
+    map_to_odom: list[tuple[int, Pose]] = field(default_factory=list)  # tf map -> odom (SLAM's correction), sorted
 
 
 def occupancy_of(msg) -> Occupancy:
@@ -143,7 +144,16 @@ def _optional(bag, topic: str, convert, missing: list[str]) -> list:
     return sorted(items, key=_first)
 
 
-def read_recording(bag: str | Path, odom: str = "/odom", scan: str = "/scan", goal: str = "/goal") -> Recording:
+def read_recording(
+    bag: str | Path,
+    odom: str = "/odom",
+    scan: str = "/scan",
+    goal: str = "/goal",
+    map_frame: str = "map",
+    odom_frame: str = "odom",
+) -> Recording:
+    """The bag's layers; the robot's pose is /odom corrected by the latest recorded map -> odom, as the live view
+    and the agent compose it (the /odom pose alone where the bag has none)."""
     poses = sorted(
         (_stamp(m), (m.pose.pose.position.x, m.pose.pose.position.y, yaw_from_quaternion(m.pose.pose.orientation)))
         for _, _, m in read_topic(bag, odom)
@@ -155,7 +165,26 @@ def read_recording(bag: str | Path, odom: str = "/odom", scan: str = "/scan", go
     maps = _optional(bag, "/map", occupancy_of, missing)
     controllers = _optional(bag, "/dwa/state", lambda m: controller_name(m.controller), missing)
     candidates = _optional(bag, "/dwa/candidates", candidates_of, missing)
-    return Recording(poses, scans, goals, ends, maps, controllers, candidates, missing)
+    corrections = _map_to_odom(bag, map_frame, odom_frame)
+    return Recording(poses, scans, goals, ends, maps, controllers, candidates, missing, corrections)
+
+
+def _map_to_odom(bag: str | Path, map_frame: str, odom_frame: str) -> list[tuple[int, Pose]]:
+    """Every recorded map -> odom (SLAM's correction on /tf, a static one on /tf_static), sorted by stamp."""
+    found: list[tuple[int, Pose]] = []
+    for topic in ("/tf", "/tf_static"):
+        try:
+            for _, _, m in read_topic(bag, topic):
+                for t in m.transforms:
+                    if t.header.frame_id.lstrip("/") == map_frame and t.child_frame_id.lstrip("/") == odom_frame:
+                        tr = t.transform
+                        found.append(
+                            (_stamp(t), (tr.translation.x, tr.translation.y, yaw_from_quaternion(tr.rotation)))
+                        )
+        except BagError as exc:
+            if "no topic" not in str(exc):
+                raise
+    return sorted(found, key=_first)
 
 
 def _first(item: tuple) -> int:
@@ -178,6 +207,7 @@ def episode_frames(rec: Recording, episode: int, every: int = 1) -> list[tuple[i
     start = rec.episode_ends[episode - 2] if episode > 1 else -1
     end = rec.episode_ends[episode - 1]
     pose_stamps = [t for t, _ in rec.poses]
+    m2o_stamps = [t for t, _ in rec.map_to_odom]
     map_stamps = [t for t, _ in rec.maps]
     cand_stamps = [t for t, _ in rec.candidates]
     scene = Scene()
@@ -189,6 +219,8 @@ def episode_frames(rec: Recording, episode: int, every: int = 1) -> list[tuple[i
         pose = _latest(rec.poses, pose_stamps, t)
         if pose is None:
             continue
+        if rec.map_to_odom:  # before the first correction: the first one (a static map -> odom is stamped late)
+            pose = compose(_latest(rec.map_to_odom, m2o_stamps, t) or rec.map_to_odom[0][1], pose)
         scene.pose, scene.scan = pose, ranges
         scene.trajectory.append(pose[:2])
         while pending is not None and pending[0] <= t:  # the arbiter's decisions up to this scan

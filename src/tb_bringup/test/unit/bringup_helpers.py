@@ -39,6 +39,7 @@ def episode_rows(n=6, method="dynamic", assisted=0):
             "assisted_steps": assisted,
             "takeovers": 1 if assisted else 0,
             "assisted_goals": i % 2 if assisted else 0,
+            "mean_max_q": 0.5 + 0.125 * i,
         }
         for i in range(1, n + 1)
     ]

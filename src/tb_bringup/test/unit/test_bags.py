@@ -90,7 +90,8 @@ def test_a_bag_recorded_before_assisted_goals_reads_it_as_zero(tmp_path):
     assert len(report.warnings) == 1 and "has no field(s) ['assisted_goals']" in report.warnings[0]
     assert analyze.main([str(bag), "-o", str(tmp_path / "out")]) == 0
     table = (tmp_path / "out" / "00_old_episodes.csv").read_text().splitlines()
-    assert table[0].split(",")[-1] == "assisted_goals" and {line.split(",")[-1] for line in table[1:]} == {"0"}
+    column = table[0].split(",").index("assisted_goals")
+    assert {line.split(",")[column] for line in table[1:]} == {"0"}
 
 
 def test_analysis_of_bags_and_csvs_gives_the_same_tables(tmp_path, capsys):

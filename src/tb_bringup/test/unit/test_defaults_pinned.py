@@ -18,7 +18,7 @@ NEW_FIELDS = {
     "task": ["goal_sampling"],
     "learner": ["robotis"],
     "exploration": ["goal_rate", "goal_rate_window", "epsilon_step", "violation_count"],
-    "run": ["greedy_every", "greedy_episodes"],
+    "run": ["greedy_every", "greedy_episodes", "tensorboard"],
 }
 
 
@@ -27,9 +27,16 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
+def pinned(new, old):
+    """The new run's rows in the pinned file's columns (columns added since are not pinned), and the pinned rows."""
+    columns = list(old[0])
+    return [{k: r[k] for k in columns} for r in new], old
+
+
 def test_plain_train_cli_gives_the_pinned_episodes(tmp_path):
     assert train_main(["--out", str(tmp_path), "--episodes", "5", "--quiet"]) == 0
-    assert rows(tmp_path / "metrics.csv") == rows(DATA / "train_default_5.csv")
+    got, want = pinned(rows(tmp_path / "metrics.csv"), rows(DATA / "train_default_5.csv"))
+    assert got == want
 
 
 def test_a_small_scenario_run_gives_the_pinned_episodes(tmp_path):
@@ -37,7 +44,8 @@ def test_a_small_scenario_run_gives_the_pinned_episodes(tmp_path):
         exploration={"method": "scenario"}, run={"episodes": 12, "checkpoint_every": 0, "save_replay": False}
     )
     train(build(config, SimConfig()), tmp_path)
-    assert rows(tmp_path / "metrics.csv") == rows(DATA / "train_small_scenario_12.csv")
+    got, want = pinned(rows(tmp_path / "metrics.csv"), rows(DATA / "train_small_scenario_12.csv"))
+    assert got == want
 
 
 def test_a_checkpoint_written_before_the_options_existed_resumes(tmp_path):

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 from rosbags.rosbag1 import Writer
+from rosbags.typesys import get_types_from_msg
 
 from tb_bringup import views
 from tb_bringup.bags import BagError, tb_typestore
@@ -13,10 +14,12 @@ from tb_stage_sim.simulator import Simulator
 from tb_stage_sim.world import load_world
 
 
-def _recorded_bag(path, episodes=2, steps=12, assist=False):
+def _recorded_bag(path, episodes=2, steps=12, assist=False, correction=None):
     """The simulator core driven in arcs, its /odom, /scan, /goal and per-episode metrics in a bag; with `assist`,
-    also the world's raster on /map, the arbiter's /dwa/state (the DWA drives from step 6 on) and its arcs."""
+    also the world's raster on /map, the arbiter's /dwa/state (the DWA drives from step 6 on) and its arcs; with
+    `correction(step)`, SLAM's map -> odom on /tf at every step."""
     store = tb_typestore()
+    store.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"))
     types = store.types
     sim = Simulator(load_world("arena_4x4"), SimConfig())
 
@@ -48,6 +51,7 @@ def _recorded_bag(path, episodes=2, steps=12, assist=False):
                 if assist
                 else []
             )
+            + ([("/tf", "tf2_msgs/msg/TFMessage")] if correction else [])
         }
         if assist:
             grid, (ox, oy) = rasterize(load_world("arena_4x4"), 0.05)
@@ -88,6 +92,18 @@ def _recorded_bag(path, episodes=2, steps=12, assist=False):
                     ranges=sim.scan().astype("float32"), intensities=np.zeros(0, dtype=np.float32),
                 )  # fmt: skip
                 w.write(c["/scan"], t, store.serialize_ros1(scan, "sensor_msgs/msg/LaserScan"))
+                if correction:
+                    x, y, yaw = correction(t)
+                    p = pose(x, y, yaw)
+                    tf = types["geometry_msgs/msg/TransformStamped"](
+                        header=types["std_msgs/msg/Header"](seq=0, stamp=header(t).stamp, frame_id="map"),
+                        child_frame_id="odom",
+                        transform=types["geometry_msgs/msg/Transform"](
+                            translation=types["geometry_msgs/msg/Vector3"](x=x, y=y, z=0.0), rotation=p.orientation
+                        ),
+                    )
+                    msg = types["tf2_msgs/msg/TFMessage"](transforms=[tf])
+                    w.write(c["/tf"], t, store.serialize_ros1(msg, "tf2_msgs/msg/TFMessage"))
                 if assist:
                     k = (t - 1) // 200_000_000 % steps
                     state = types["tb_msgs/msg/ArbiterState"](
@@ -129,6 +145,23 @@ def test_frames_and_gif_of_one_episode(tmp_path):
     assert len(list(out.glob("frame_*.png"))) == 4
     with Image.open(out / "episode.gif") as gif:
         assert gif.n_frames == 4
+
+
+def test_the_pose_is_odometry_corrected_by_the_recorded_map_to_odom(tmp_path):
+    def correction(t):  # SLAM's correction grows during the run, as odometry drifts
+        return (0.3 + 1e-10 * t, -0.2, 0.4)
+
+    bag = _recorded_bag(tmp_path / "slam.bag", correction=correction)
+    plain = views.episode_frames(views.read_recording(_recorded_bag(tmp_path / "odom.bag")), 1)
+    frames = views.episode_frames(views.read_recording(bag), 1)
+    assert len(frames) == len(plain) == 12
+    for (t, f), (_, p) in zip(frames, plain, strict=True):
+        x, y, yaw = correction(t)
+        c, s = math.cos(yaw), math.sin(yaw)
+        ox, oy, oyaw = p.pose
+        assert f.pose[:2] == pytest.approx((x + c * ox - s * oy, y + s * ox + c * oy), abs=1e-9)
+        assert math.remainder(f.pose[2] - (oyaw + yaw), 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+        assert f.trajectory[-1] == f.pose[:2]
 
 
 def _pixels_near(png, rgb, tol=0.08) -> int:
