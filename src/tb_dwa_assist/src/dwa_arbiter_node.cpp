@@ -87,10 +87,12 @@ class Arbiter {
         used_scan_ = ros::Time();
         if (odom_ && odom_->header.stamp > s->header.stamp) odom_.reset();  // from the old clock
         core_.restart();
+        skew_.reset();
         time_jumped_ = true;
       }
       scan_ = s;
       scan_wall_ = ros::WallTime::now();
+      if (!p_.sync_to_clock) noteSkew((ros::Time::now() - s->header.stamp).toSec());
       scan_cv_.notify_all();
     }
     if (jumped) {
@@ -99,6 +101,21 @@ class Arbiter {
       action_->shutdown();
       startActionServer();
     }
+  }
+
+  // On a robot the stamps come from its clock: a disagreement with this one makes every age below wrong. Warned
+  // about at once and then every 30 s of wall time (ROS_WARN_THROTTLE counts from time 0, 30 s into a run).
+  void noteSkew(double age) {
+    skew_.add(age);
+    const std::optional<double> skew = skew_.estimate();
+    const ros::WallTime wall = ros::WallTime::now();
+    if (!skew || std::abs(*skew) <= tb::kSkewWarning || std::abs(*skew) > p_.sensor_timeout) return;
+    if (!skew_warned_.isZero() && (wall - skew_warned_).toSec() < 30.0) return;
+    skew_warned_ = wall;
+    ROS_WARN(
+        "dwa_arbiter: this computer's clock is %.2f s %s the /scan stamps: synchronise the clocks (chrony; "
+        "chronyc tracking)",
+        std::abs(*skew), *skew > 0 ? "ahead of" : "behind");
   }
 
   void startActionServer() {
@@ -184,6 +201,7 @@ class Arbiter {
     if (odom_) ages.odom = (now - odom_->header.stamp).toSec(), ages.odom_wall = (wall - odom_wall_).toSec();
     if (!map_odom_wall_.isZero()) ages.map_odom_wall = (wall - map_odom_wall_).toSec();
     ages.map_odom_static = map_odom_static_;
+    if (!p_.sync_to_clock) ages.skew = skew_.estimate();
     if (std::optional<std::string> reason = tb::staleReason(ages, p_)) return reason;
     if (!pose) return pose_why;
     return std::nullopt;
@@ -322,6 +340,8 @@ class Arbiter {
   ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
   tb::Arbitration core_;
+  tb::ClockSkew skew_;
+  ros::WallTime skew_warned_;
   std::mutex mutex_;
   std::condition_variable scan_cv_;
   sensor_msgs::LaserScanConstPtr scan_;

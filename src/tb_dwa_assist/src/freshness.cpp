@@ -1,8 +1,30 @@
 #include "tb_dwa_assist/freshness.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 namespace tb_dwa_assist {
 
+void ClockSkew::add(double age) {
+  ages_.push_back(age);
+  if (ages_.size() > window_) ages_.pop_front();
+}
+
+std::optional<double> ClockSkew::estimate() const {
+  if (ages_.size() < needed_) return std::nullopt;
+  return *std::min_element(ages_.begin(), ages_.end());
+}
+
 std::optional<std::string> staleReason(const SensorAges& ages, const ArbiterParams& p) {
+  // First: with the clocks this far apart every age below is wrong.
+  if (ages.skew && std::abs(*ages.skew) > p.sensor_timeout) {
+    char text[200];
+    std::snprintf(text, sizeof text, "clock skew: this computer's clock is %.2f s %s the /scan stamps",
+                  std::abs(*ages.skew), *ages.skew > 0 ? "ahead of" : "behind");
+    return std::string(text) + " (sensor_timeout " + std::to_string(p.sensor_timeout) +
+           " s): synchronise the robot's and this computer's clocks (chrony; check with chronyc tracking)";
+  }
   if (!ages.scan || *ages.scan > p.sensor_timeout)
     return "no /scan younger than " + std::to_string(p.sensor_timeout) + " s";
   if (!ages.odom || *ages.odom > p.sensor_timeout)

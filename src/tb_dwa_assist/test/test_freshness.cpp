@@ -61,3 +61,34 @@ TEST(Freshness, ALostSlamCorrectionStopsUnlessStaticOrNeverSeen) {
   a.map_odom_wall.reset();  // no map frame at all: the pose comes from odometry alone
   EXPECT_FALSE(staleReason(a, p).has_value());
 }
+
+TEST(ClockSkew, TheSmallestArrivalAgeOverTheWindow) {
+  ClockSkew skew(4, 3);
+  skew.add(0.72);
+  skew.add(0.71);
+  EXPECT_FALSE(skew.estimate().has_value());  // too few scans to say
+  skew.add(0.75);
+  ASSERT_TRUE(skew.estimate().has_value());
+  EXPECT_DOUBLE_EQ(*skew.estimate(), 0.71);  // latency only adds
+  for (double age : {0.8, 0.8, 0.8, 0.8}) skew.add(age);
+  EXPECT_DOUBLE_EQ(*skew.estimate(), 0.8);  // the window moved on
+  skew.reset();
+  EXPECT_FALSE(skew.estimate().has_value());
+}
+
+TEST(ClockSkew, BeyondTheSensorTimeoutEitherWayTheArbiterRefusesAndSaysWhy) {
+  const ArbiterParams p;
+  SensorAges ages = allFresh();
+  ages.skew = 0.3;
+  EXPECT_FALSE(staleReason(ages, p).has_value());  // a warning, not a stop
+  ages.skew = 0.62;
+  const auto ahead = staleReason(ages, p);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_NE(ahead->find("clock skew: this computer's clock is 0.62 s ahead of the /scan stamps"), std::string::npos)
+      << *ahead;
+  EXPECT_NE(ahead->find("chrony"), std::string::npos);
+  ages.skew = -0.7;  // old data would look fresh
+  const auto behind = staleReason(ages, p);
+  ASSERT_TRUE(behind.has_value());
+  EXPECT_NE(behind->find("0.70 s behind"), std::string::npos) << *behind;
+}

@@ -10,6 +10,7 @@
   <arg name="control_period" default="0.2" doc="s of sim time per step (the LDS-01 scan period)"/>
   <arg name="cmd_vel_timeout" default="0.5" doc="realtime mode: stop when no /cmd_vel for this long (sim s)"/>
   <arg name="services" default="true" doc="false: only a robot's bringup interface (no reset/teleport/set_goal, no contacts)"/>
+  <arg name="stamp_offset" default="0.0" doc="s added to the sensor stamps, not to /clock: a robot clock ahead of the PC's"/>
   <arg name="static_tf" default="true"
        doc="publish base_footprint -> base_link -> base_scan; false: as turtlebot3_robot.launch, which leaves them to robot_state_publisher"/>
   <arg name="config" default="$(find tb_stage_sim)/config/sim.yaml" doc="simulator physics and sensor model"/>
@@ -31,5 +32,6 @@
     <param name="cmd_vel_timeout" value="$(arg cmd_vel_timeout)"/>
     <param name="services" value="$(arg services)"/>
     <param name="static_tf" value="$(arg static_tf)"/>
+    <param name="stamp_offset" value="$(arg stamp_offset)"/>
   </node>
 </launch>

@@ -101,6 +101,8 @@ class SimNodeConfig:
     # base_footprint -> base_link -> base_scan on /tf_static; false: as ROBOTIS's turtlebot3_robot.launch, which
     # leaves them to robot_state_publisher (turtlebot3_remote.launch)
     static_tf: bool = True
+    # s added to every sensor stamp (scan, odometry, tf), not to /clock: a robot whose clock runs ahead of the PC's
+    stamp_offset: float = field(default=0.0, metadata=constraint(non_negative, ">= 0 (s)"))
     world_frame: str = "world"
     odom_frame: str = "odom"
     base_frame: str = "base_footprint"

@@ -44,6 +44,7 @@ class StageSimNode:
         self.rtf = node_config.real_time_factor
         self.clock_rate = node_config.clock_rate
         self.cmd_timeout_ns = round(node_config.cmd_vel_timeout * 1e9)
+        self.stamp_offset_ns = round(node_config.stamp_offset * 1e9)
         self.frames = {
             "world": node_config.world_frame,
             "odom": node_config.odom_frame,
@@ -192,7 +193,7 @@ class StageSimNode:
 
     def publish_observation(self) -> None:
         """Clock first so subscribers' time is current, scan last: the scan is the 'step done' signal."""
-        now = stamp(self.sim.time_ns)
+        now = stamp(self.sim.time_ns + self.stamp_offset_ns)
         self.publish_clock(self.sim.time_ns)
         odom_pose, truth = self.sim.odom_pose, self.sim.pose
         v, w = self.sim.velocity
