@@ -4,6 +4,7 @@
   <arg name="mode" default="lockstep" doc="lockstep: one control period per /cmd_vel; realtime: wall clock x real_time_factor"/>
   <arg name="seed" default="0" doc="seed of the simulator's single RNG (noise)"/>
   <arg name="noise" default="none" doc="sensor/odometry noise profile: none, gazebo, lds01 or stress (config/noise_*.yaml; realistic is stress)"/>
+  <arg name="lidar_model" default="lds01" doc="lds01: 360 beams; lds02: 230-260 beams, a different count every scan (config/lidar_*.yaml)"/>
   <arg name="no_return" default="" doc="override the no-return value of /scan: inf or zero (empty: from the profile)"/>
   <arg name="real_time_factor" default="1.0" doc="realtime mode: sim seconds per wall second"/>
   <arg name="clock_rate" default="100.0" doc="realtime mode: /clock ticks per sim second"/>
@@ -21,6 +22,7 @@
         respawn_delay="1">
     <rosparam command="load" file="$(arg config)" ns="sim"/>
     <rosparam command="load" file="$(find tb_stage_sim)/config/noise_$(arg noise).yaml" ns="sim"/>
+    <rosparam command="load" file="$(find tb_stage_sim)/config/lidar_$(arg lidar_model).yaml" ns="sim/lidar"/>
     <param name="sim/control_period" value="$(arg control_period)"/>
     <param name="sim/lidar/scan_time" value="$(arg control_period)"/>
     <param if="$(eval arg('no_return') != '')" name="sim/lidar/no_return" value="$(arg no_return)"/>

@@ -14,6 +14,7 @@ import tf2_ros
 from agent_wait import wait_for_episodes
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
 
 from tb_msgs.msg import ArbiterState
 from tb_stage_sim.world import load_world
@@ -31,6 +32,8 @@ class TestRobotLaunch(unittest.TestCase):
         rospy.Subscriber("/goal", PoseStamped, goals.append)
         rospy.Subscriber("/dwa/state", ArbiterState, states.append)
         rospy.Subscriber("/stage_sim/ground_truth", Odometry, truth.append)  # observing only
+        counts: list[int] = []
+        rospy.Subscriber("/scan", LaserScan, lambda m: counts.append(len(m.ranges)))
 
         master = rosgraph.Master("/test_robot_launch")
         services = {name for name, _ in master.getSystemState()[2]}
@@ -39,6 +42,11 @@ class TestRobotLaunch(unittest.TestCase):
 
         metrics = wait_for_episodes(out, 2, timeout=260.0)
         self.assertEqual([m.episode for m in metrics][-2:], [1, 2], "two episodes did not finish")
+        if rospy.get_param("~lidar_model") == "lds02":  # SLAM, the arbiter and the agent all ran on these
+            self.assertGreater(len(set(counts)), 10, "the LDS-02's beam count should change from scan to scan")
+            self.assertTrue(all(230 <= n <= 260 for n in counts), sorted(set(counts)))
+        else:
+            self.assertEqual(set(counts), {360})
         self.assertTrue(all(m.steps > 0 for m in metrics))
 
         publishers = dict(master.getSystemState()[0])

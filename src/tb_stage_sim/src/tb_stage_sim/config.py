@@ -14,6 +14,9 @@ from tb_common.paths import share
 @dataclass(frozen=True)
 class LidarConfig:
     beams: int = field(default=360, metadata=constraint(positive, "a positive integer"))
+    # > 0: each scan has beams - spread .. beams + spread beams, 2 pi / n apart (the LDS-02's count changes from scan
+    # to scan), the count drawn from the simulator's RNG; 0: always `beams` (the LDS-01)
+    beams_spread: int = field(default=0, metadata=constraint(lambda n: n >= 0, ">= 0"))
     angle_min: float = 0.0
     range_min: float = field(default=0.12, metadata=constraint(non_negative, ">= 0"))
     range_max: float = field(default=3.5, metadata=constraint(positive, "> 0"))
@@ -30,6 +33,10 @@ class LidarConfig:
     # Value for beams without a valid return: "inf" (REP 117) or "zero" (what hls_lfcd_lds_driver publishes).
     no_return: str = field(default="inf", metadata=constraint(lambda s: s in ("inf", "zero"), "'inf' or 'zero'"))
     scan_time: float = field(default=0.2, metadata=constraint(positive, "> 0"))
+
+    def __post_init__(self) -> None:
+        if self.beams_spread >= self.beams:
+            raise ConfigError(f"lidar.beams_spread: expected < lidar.beams ({self.beams}), got {self.beams_spread}")
 
     @property
     def angle_increment(self) -> float:

@@ -1,7 +1,9 @@
-"""The LDS-01 as it appears on /scan: 360 beams from angle 0, counter-clockwise, with range noise and no-returns."""
+"""The LDS-01 as it appears on /scan: 360 beams from angle 0, counter-clockwise, with range noise and no-returns;
+with `beams_spread`, an LDS-02, whose beam count changes from scan to scan."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -21,6 +23,7 @@ class Lidar:
         self._diry = np.empty(config.beams)
         self._true = np.empty(config.beams)
         self.no_return_value = math.inf if config.no_return == "inf" else 0.0
+        self._layouts: dict[int, Lidar] = {}  # beams_spread: one fixed-count LiDAR per count drawn
 
     def origin(self, x: float, y: float, th: float) -> tuple[float, float]:
         c, s = math.cos(th), math.sin(th)
@@ -52,8 +55,14 @@ class Lidar:
         return self._true
 
     def measure(self, x: float, y: float, th: float, world: World, rng: np.random.Generator) -> np.ndarray:
-        """One scan as float32 ranges; with noise on, each call draws exactly one normal per beam."""
+        """One scan as float32 ranges; with noise on, each call draws exactly one normal per beam. With
+        beams_spread, the scan's beam count comes first from `rng`, and the scan covers the circle at 2 pi / n."""
         cfg = self.config
+        if cfg.beams_spread:
+            n = int(rng.integers(cfg.beams - cfg.beams_spread, cfg.beams + cfg.beams_spread + 1))
+            if n not in self._layouts:
+                self._layouts[n] = Lidar(dataclasses.replace(cfg, beams=n, beams_spread=0))
+            return self._layouts[n].measure(x, y, th, world, rng)
         ranges = self.true_ranges(x, y, th, world)
         hit = np.isfinite(ranges)
         measured = np.where(hit, ranges, 0.0)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from sim_helpers import make_world, noiseless
 
+from tb_common.config import ConfigError
 from tb_stage_sim.config import LidarConfig, OdometryNoiseConfig, SimConfig
 from tb_stage_sim.simulator import Pose2D, Simulator
 
@@ -95,3 +96,23 @@ def test_realistic_is_the_old_name_of_stress():
 
     assert {"none", "gazebo", "lds01", "stress", "realistic"} <= set(noise_profiles())
     assert noise_profile("realistic") == noise_profile("stress")
+
+
+def test_an_lds02_scan_has_a_count_of_its_own_each_time_and_covers_the_circle(arena):
+    config = noiseless(beams=245, beams_spread=15)
+    sim = Simulator(arena, config)
+    counts = []
+    for _ in range(40):
+        r = sim.scan()
+        n = r.shape[0]
+        counts.append(n)
+        assert r[0] == pytest.approx(2.032, abs=1e-6)  # beam 0 looks forward whatever the count
+        assert r[round(n / 4)] == pytest.approx(2.0 / math.cos(round(n / 4) * 2 * math.pi / n - math.pi / 2), abs=2e-3)
+    assert min(counts) >= 230 and max(counts) <= 260 and len(set(counts)) > 10
+    again = Simulator(arena, config)
+    assert [again.scan().shape[0] for _ in range(40)] == counts  # the count comes from the seeded RNG
+
+
+def test_a_spread_as_large_as_the_count_is_a_clear_error():
+    with pytest.raises(ConfigError, match="lidar.beams_spread: expected < lidar.beams"):
+        LidarConfig(beams=20, beams_spread=20)

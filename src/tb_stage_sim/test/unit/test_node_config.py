@@ -15,6 +15,7 @@ from tb_stage_sim.world import available_worlds, load_world
 PKG = Path(__file__).resolve().parents[2]
 SIM_YAML = PKG / "config" / "sim.yaml"
 NOISE = sorted((PKG / "config").glob("noise_*.yaml"))
+LIDARS = sorted((PKG / "config").glob("lidar_*.yaml"))  # sim.launch lidar_model:=, loaded into ~sim/lidar
 
 
 def node_config(*sim_files: Path, **params) -> SimNodeConfig:
@@ -24,9 +25,19 @@ def node_config(*sim_files: Path, **params) -> SimNodeConfig:
     return from_dict(SimNodeConfig, {"sim": sim, **params}, source=" + ".join(p.name for p in sim_files), prefix="~")
 
 
-def test_every_shipped_yaml_is_sim_yaml_or_a_noise_profile():
-    assert sorted((PKG / "config").glob("*.yaml")) == sorted([SIM_YAML, *NOISE])
-    assert NOISE
+def test_every_shipped_yaml_is_sim_yaml_a_noise_profile_or_a_lidar_model():
+    assert sorted((PKG / "config").glob("*.yaml")) == sorted([SIM_YAML, *NOISE, *LIDARS])
+    assert NOISE and [p.stem for p in LIDARS] == ["lidar_lds01", "lidar_lds02"]
+
+
+@pytest.mark.parametrize("model", LIDARS, ids=lambda p: p.stem)
+def test_a_lidar_model_over_sim_yaml_and_a_noise_profile_loads_through_the_node_config(model, tmp_path):
+    nested = tmp_path / "lidar.yaml"
+    nested.write_text(yaml.safe_dump({"lidar": read_yaml(model)}))
+    config = node_config(SIM_YAML, PKG / "config" / "noise_stress.yaml", nested).sim
+    assert config.lidar.noise_std == noise_profile("stress").lidar.noise_std  # the profile's noise stays
+    lidar = read_yaml(model)
+    assert (config.lidar.beams, config.lidar.beams_spread) == (lidar["beams"], lidar["beams_spread"])
 
 
 def test_sim_yaml_restates_the_defaults():

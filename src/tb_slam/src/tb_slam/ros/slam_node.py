@@ -51,6 +51,7 @@ class SlamNode:
         self.static_map: tuple[np.ndarray, object] | None = None
         self.sensor_by_frame: dict[str, tuple[float, float, float]] = {}
         self.beam_count: int | None = None
+        self.beam_count_varies = False
         self.last_map_time: rospy.Time | None = None
         self.map_msg: OccupancyGrid | None = None
         # As slam_gmapping: map -> odom is published from the start, identity until the first update (the map
@@ -220,12 +221,14 @@ class SlamNode:
                 )
                 if start is not None:
                     rospy.loginfo("slam: localization starts at (%.3f, %.3f, %.3f) in the map frame", *start)
-            if self.beam_count is not None and len(scan.ranges) != self.beam_count:
-                rospy.logwarn(
-                    f"slam: /scan beam count changed from {self.beam_count} to {len(scan.ranges)}; "
-                    "beam angles come from each scan's angle_min and angle_increment"
+            n = len(scan.ranges)
+            if self.beam_count is not None and n != self.beam_count and not self.beam_count_varies:
+                rospy.loginfo(  # an LDS-02 does it every scan: said once
+                    f"slam: /scan beam count changed from {self.beam_count} to {n} (an LDS-02 changes it every "
+                    "scan); beam angles come from each scan's angle_min and angle_increment"
                 )
-            self.beam_count = len(scan.ranges)
+                self.beam_count_varies = True
+            self.beam_count = n
             if tuple(self.slam.sensor) != sensor:
                 self.slam.sensor = np.asarray(sensor)
             try:

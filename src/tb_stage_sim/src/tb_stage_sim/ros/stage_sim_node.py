@@ -218,6 +218,12 @@ class StageSimNode:
 
         self.scan_msg.header.stamp = now
         self.scan_msg.ranges = self.sim.scan()
+        lidar = self.sim.config.lidar
+        if lidar.beams_spread:  # an LDS-02: the layout of this scan's count
+            n = len(self.scan_msg.ranges)
+            self.scan_msg.angle_increment = 2.0 * math.pi / n
+            self.scan_msg.angle_max = lidar.angle_min + self.scan_msg.angle_increment * (n - 1)
+            self.scan_msg.time_increment = lidar.scan_time / n
         self.scan_pub.publish(self.scan_msg)
 
     # --- realtime loop -----------------------------------------------------------------------------------------
