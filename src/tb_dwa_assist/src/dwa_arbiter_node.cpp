@@ -92,7 +92,9 @@ class Arbiter {
       }
       scan_ = s;
       scan_wall_ = ros::WallTime::now();
-      if (!p_.sync_to_clock) noteSkew((ros::Time::now() - s->header.stamp).toSec());
+      // With a simulator's clock, now() is 0 until the first /clock: no age to measure yet.
+      const ros::Time now = ros::Time::now();
+      if (!p_.sync_to_clock && !now.isZero()) noteSkew((now - s->header.stamp).toSec());
       scan_cv_.notify_all();
     }
     if (jumped) {
