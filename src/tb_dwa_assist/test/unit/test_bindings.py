@@ -10,11 +10,17 @@ import tb_dwa_assist as dwa
 from tb_common.paths import share
 
 
-def wall_scan(d: float) -> np.ndarray:
-    """360 beams, a straight wall `d` metres ahead of the LiDAR."""
-    a = np.arange(360) * 2 * math.pi / 360
+def wall_scan(d: float, beams: int = 360) -> np.ndarray:
+    """`beams` beams over the circle, a straight wall `d` metres ahead of the LiDAR."""
+    a = np.arange(beams) * 2 * math.pi / beams
     c = np.cos(a)
     return np.where(c > 0.05, np.minimum(3.5, d / np.maximum(c, 1e-9)), 3.5).astype(np.float32)
+
+
+def walled_map() -> np.ndarray:
+    grid = np.zeros((40, 60), dtype=np.int8)
+    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m (0.05 m cells from the origin)
+    return grid
 
 
 LAYOUT = {"angle_min": 0.0, "angle_increment": 2 * math.pi / 360, "range_min": 0.12, "range_max": 3.5}
@@ -79,20 +85,16 @@ def test_the_controller_in_process_matches_its_gtest_cases():
 
 
 def test_a_map_gives_global_paths():
-    grid = np.zeros((40, 60), dtype=np.int8)
-    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
     c = dwa.AssistController(dwa.ArbiterParams())
-    c.set_map(grid, 0.05, (0.0, 0.0))
+    c.set_map(walled_map(), 0.05, (0.0, 0.0))
     assert c.has_map
     assert c.reachable((0.5, 1.0), (1.0, 1.0))
     assert not c.reachable((0.5, 1.0), (2.5, 1.0))
 
 
 def test_drive_home_outcomes():
-    grid = np.zeros((40, 60), dtype=np.int8)
-    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
     c = dwa.AssistController(dwa.ArbiterParams())
-    c.set_map(grid, 0.05, (0.0, 0.0))
+    c.set_map(walled_map(), 0.05, (0.0, 0.0))
     home = dwa.DriveHome((0.5, 1.0), dwa.ArbiterParams(), tolerance=0.1, timeout=120.0)
     assert home.judge((1.0, 1.0, 0.0), 3.0, c) == "" and home.remaining == pytest.approx(0.5)
     assert home.judge((0.55, 1.0, 0.0), 3.0, c) == "reached"
@@ -163,10 +165,8 @@ def test_arbitration_decides_as_the_node():
 
 
 def test_arbitration_drives_home_step_by_step():
-    grid = np.zeros((40, 60), dtype=np.int8)
-    grid[:, 30] = 100  # a wall across the whole map at x = 1.5 m
     a = dwa.Arbitration(dwa.ArbiterParams())
-    a.set_map(grid, 0.05, (0.0, 0.0))
+    a.set_map(walled_map(), 0.05, (0.0, 0.0))
     assert a.has_map
     home = a.start_drive_home((0.5, 1.0))
     outcome, d = a.drive_home_step(home, elapsed=1.0, **sensing(3.4, pose=(1.0, 1.0, math.pi)))
@@ -186,9 +186,7 @@ def test_arbitration_drives_home_step_by_step():
 def test_the_arbiter_takes_lds02_scans_whose_beam_count_changes_every_scan():
     a = dwa.Arbitration(dwa.ArbiterParams())
     for i, n in enumerate((231, 259, 244, 237)):
-        angles = 2 * math.pi / n * np.arange(n)
-        c = np.cos(angles)  # a wall 0.16 m ahead of the LiDAR
-        ranges = np.where(c > 0.05, np.minimum(3.5, 0.16 / np.maximum(c, 1e-9)), 3.5).astype(np.float32)
+        ranges = wall_scan(0.16, beams=n)
         d = a.decide(
             pose=(0.0, 0.0, 0.0), current=(0.0, 0.0), ranges=ranges, angle_min=0.0, angle_increment=2 * math.pi / n,
             range_min=0.12, range_max=3.5, now=0.2 * i, dqn=(0.15, 0.0),
