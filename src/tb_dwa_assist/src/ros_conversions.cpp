@@ -84,8 +84,6 @@ geometry_msgs::Twist twist(const Velocity& v) {
   return t;
 }
 
-bool finite(const geometry_msgs::Twist& t) { return std::isfinite(t.linear.x) && std::isfinite(t.angular.z); }
-
 // The core's Controller lists ArbiterState's constants in their order.
 static_assert(static_cast<int>(Controller::kDqn) == tb_msgs::ArbiterState::DQN &&
               static_cast<int>(Controller::kDwa) == tb_msgs::ArbiterState::DWA &&

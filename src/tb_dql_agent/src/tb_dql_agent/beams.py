@@ -16,6 +16,18 @@ class LayoutError(ValueError):
     """A scan whose layout cannot be placed on the state's beams."""
 
 
+def layout_problem(ranges: int, angle_min: float, angle_increment: float) -> str | None:
+    """What keeps a scan's layout from being placed on the state's beams; None: nothing."""
+    if ranges == 0:
+        return "ranges: expected a non-empty list, got none"
+    if not (math.isfinite(angle_min) and math.isfinite(angle_increment) and angle_increment != 0.0):
+        return (
+            f"angle_min {angle_min}, angle_increment {angle_increment}: expected finite numbers, the increment "
+            "non-zero"
+        )
+    return None
+
+
 class BeamResampler:
     def __init__(self, beams: int):
         self.beams = beams
@@ -25,13 +37,11 @@ class BeamResampler:
         self, ranges: np.ndarray, angle_min: float, angle_increment: float, source: str = "/scan"
     ) -> np.ndarray:
         r = np.asarray(ranges, dtype=np.float32)
-        if r.ndim != 1 or r.size == 0:
-            raise LayoutError(f"{source}: ranges: expected a non-empty list, got shape {r.shape}")
-        if not (math.isfinite(angle_min) and math.isfinite(angle_increment) and angle_increment != 0.0):
-            raise LayoutError(
-                f"{source}: angle_min {angle_min}, angle_increment {angle_increment}: expected finite numbers, the "
-                "increment non-zero"
-            )
+        if r.ndim != 1:
+            raise LayoutError(f"{source}: ranges: expected a list, got shape {r.shape}")
+        problem = layout_problem(r.size, angle_min, angle_increment)
+        if problem:
+            raise LayoutError(f"{source}: {problem}")
         key = (r.size, float(angle_min), float(angle_increment))
         if key not in self._plans:
             if len(self._plans) > 512:  # an LDS-02 cycles through a few dozen layouts

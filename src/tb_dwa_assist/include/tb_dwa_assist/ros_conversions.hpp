@@ -32,7 +32,6 @@ ScanView scanView(const sensor_msgs::LaserScan& scan);
 Pose2D poseOf(const geometry_msgs::Transform& t);
 geometry_msgs::Pose2D pose2D(const Pose2D& p);
 geometry_msgs::Twist twist(const Velocity& v);
-bool finite(const geometry_msgs::Twist& t);
 
 // A decision's controller as tb_msgs::ArbiterState names it.
 std::uint8_t controllerConstant(Controller controller);

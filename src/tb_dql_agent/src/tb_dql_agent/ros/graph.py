@@ -11,6 +11,7 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
 from tb_common.stamps import Order
+from tb_dql_agent.beams import layout_problem
 from tb_dql_agent.ros.config import AgentNodeConfig
 from tb_dql_agent.ros.env import RosEnv
 from tb_dql_agent.ros.map_goals import MapGoals, SamplerFactory
@@ -87,11 +88,8 @@ class _ScanInput:
         arrival = self.streams.on_scan(msg, rospy.Time.now())
         t = msg.header.stamp.to_sec()
         if arrival is None:
-            rospy.logerr_throttle(
-                5.0,
-                f"/scan: {len(msg.ranges)} ranges, angle_min {msg.angle_min}, angle_increment {msg.angle_increment}: "
-                "expected at least one range and a finite non-zero increment; message dropped",
-            )
+            problem = layout_problem(len(msg.ranges), msg.angle_min, msg.angle_increment)
+            rospy.logerr_throttle(5.0, f"/scan: {problem}; message dropped")
         elif arrival is Order.AHEAD:
             # buffered on the connection of a simulator that died, dated on its clock
             rospy.logwarn_throttle(5.0, f"/scan at {t:.3f} is ahead of the clock; dropped")

@@ -16,17 +16,12 @@ from sensor_msgs.msg import LaserScan
 
 from tb_common.ros.clock import stamp_order
 from tb_common.stamps import Order
-from tb_dql_agent.beams import BeamResampler
+from tb_dql_agent.beams import BeamResampler, layout_problem
 from tb_dql_agent.env import EpisodeInterruptedError
 from tb_msgs.msg import ArbiterState, Collision
 
 ODOM_KEPT = 21  # odometry runs faster than the scan on a robot: enough to cover one scan period
 STAMPED_KEPT = 100  # contacts and decisions by stamp, oldest dropped first
-
-
-def layout_ok(msg: LaserScan) -> bool:
-    inc = msg.angle_increment
-    return len(msg.ranges) > 0 and math.isfinite(msg.angle_min) and math.isfinite(inc) and inc != 0.0
 
 
 @dataclass(frozen=True)
@@ -59,7 +54,7 @@ class StreamSync:
         """Take a scan unless it is late or from a clock that is gone; None: a layout no state can be made of (no
         ranges, a zero or non-finite angle increment), dropped. A scan from a clock that went back interrupts the
         episode waiting for it."""
-        if not layout_ok(msg):
+        if layout_problem(len(msg.ranges), msg.angle_min, msg.angle_increment):
             return None
         with self.cond:
             arrival = stamp_order(msg.header.stamp, None if self.scan is None else self.scan.header.stamp, now)
