@@ -197,6 +197,8 @@ class Arbiter {
   // Why the sensors (or the pose, with tf's `pose_why`) cannot be used now; nothing when they can.
   std::optional<std::string> stale(const std::optional<tb::Pose2D>& pose, const std::string& pose_why) const {
     const ros::Time now = ros::Time::now();
+    // With use_sim_time, now() is 0 until the first /clock: every stamp would look young.
+    if (now.isZero()) return std::string("no /clock yet (use_sim_time is set)");
     const ros::WallTime wall = ros::WallTime::now();
     tb::SensorAges ages;
     if (scan_) ages.scan = (now - scan_->header.stamp).toSec(), ages.scan_wall = (wall - scan_wall_).toSec();

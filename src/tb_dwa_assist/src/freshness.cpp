@@ -12,8 +12,12 @@ void ClockSkew::add(double age) {
 }
 
 std::optional<double> ClockSkew::estimate() const {
-  if (ages_.size() < needed_) return std::nullopt;
-  return *std::min_element(ages_.begin(), ages_.end());
+  if (ages_.empty()) return std::nullopt;
+  const double smallest = *std::min_element(ages_.begin(), ages_.end());
+  // A negative age is proof on its own: transport cannot make a message arrive before it was stamped. It is the
+  // dangerous direction (old data looks fresh), so it counts from the first scan.
+  if (ages_.size() < needed_ && smallest >= 0.0) return std::nullopt;
+  return smallest;
 }
 
 std::optional<std::string> staleReason(const SensorAges& ages, const ArbiterParams& p) {

@@ -76,6 +76,15 @@ TEST(ClockSkew, TheSmallestArrivalAgeOverTheWindow) {
   EXPECT_FALSE(skew.estimate().has_value());
 }
 
+TEST(ClockSkew, AScanFromTheFutureCountsAtOnce) {
+  ClockSkew skew(25, 5);
+  skew.add(0.65);
+  EXPECT_FALSE(skew.estimate().has_value());  // could be latency
+  skew.add(-0.68);                            // cannot be: this clock is at least 0.68 s behind
+  ASSERT_TRUE(skew.estimate().has_value());
+  EXPECT_DOUBLE_EQ(*skew.estimate(), -0.68);
+}
+
 TEST(ClockSkew, BeyondTheSensorTimeoutEitherWayTheArbiterRefusesAndSaysWhy) {
   const ArbiterParams p;
   SensorAges ages = allFresh();

@@ -22,12 +22,13 @@ struct SensorAges {
 // How far the sensor's stamps run from this computer's clock, measured from the messages themselves: the smallest
 // age on arrival (now - stamp) over the last `window` scans. Transport only adds to an age, so the smallest is the
 // skew plus the shortest latency. Positive: this clock is ahead (fresh data looks old, the robot never moves);
-// negative: behind (old data looks fresh).
+// negative: behind (old data looks fresh). A positive age could be latency, so it takes `needed` scans; a negative
+// one is this clock behind by at least that much, from the first scan.
 class ClockSkew {
  public:
   explicit ClockSkew(std::size_t window = 25, std::size_t needed = 5) : window_(window), needed_(needed) {}
   void add(double age);
-  std::optional<double> estimate() const;  // nothing before `needed` scans
+  std::optional<double> estimate() const;  // nothing before `needed` scans, unless one arrived "before" its stamp
   void reset() { ages_.clear(); }
 
  private:

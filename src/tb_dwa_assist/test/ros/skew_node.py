@@ -46,16 +46,21 @@ class TestClockSkew(unittest.TestCase):
                 if (len(states) >= 25 and any("clock" in m for m in logs)) or (refuses and len(states) >= 25):
                     break
         with cond:
-            late = states[10:]
-            self.assertGreater(len(late), 5, f"{len(states)} decisions")
-            stops = [s for s in late if s.controller == ArbiterState.STOP]
+            self.assertGreater(len(states), 15, f"{len(states)} decisions")
             if refuses:
-                self.assertEqual(len(stops), len(late), [s.reason for s in late[-3:]])
-                reason = late[-1].reason
+                # Never a command, not even before enough scans to measure a positive skew: a scan that arrives
+                # before its stamp proves the skew at once.
+                moved = [s.reason for s in states if s.controller != ArbiterState.STOP]
+                self.assertEqual(moved, [], f"{len(moved)} of {len(states)} decisions drove")
+                reason = states[-1].reason
                 self.assertIn("clock skew: this computer's clock is 0.", reason)
                 self.assertIn("behind the /scan stamps", reason)
                 self.assertIn("chrony", reason)
             else:
+                # Stops until the first scan and odometry; from the first command on, a warning and no stop.
+                first = next((i for i, s in enumerate(states) if s.controller != ArbiterState.STOP), None)
+                self.assertIsNotNone(first, [s.reason for s in states[-3:]])
+                stops = [s for s in states[first:] if s.controller == ArbiterState.STOP]
                 self.assertEqual(stops, [], [s.reason for s in stops[:3]])
                 self.assertTrue(any("behind the /scan stamps" in m and "chrony" in m for m in logs), logs[-5:])
 
