@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS roscpp actionlib geometry_msgs nav_msgs sensor_msgs std_msgs tf2 tf2_ros
-  tf2_geometry_msgs tf2_msgs tb_msgs)
+  tf2_geometry_msgs tf2_msgs tb_msgs diagnostic_msgs)
 
 catkin_python_setup()
 catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
@@ -17,7 +17,7 @@ catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 # The planner core: plain C++17, no ROS headers.
 add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/window.cpp src/critics.cpp
   src/dwa.cpp src/astar.cpp src/stuck.cpp src/params.cpp src/takeover.cpp src/arbiter.cpp src/arbitration.cpp src/freshness.cpp
-  src/stamps.cpp)
+  src/stamps.cpp src/hold.cpp)
 target_include_directories(tb_dwa_core PUBLIC include)
 # The core is ours alone, so every warning is an error there (ROS headers in the node are not held to it).
 target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -46,7 +46,7 @@ target_link_libraries(bench_dwa tb_dwa_core)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dwa_core test/test_window.cpp test/test_trajectory.cpp test/test_critics.cpp
     test/test_dwa.cpp test/test_astar.cpp test/test_grid.cpp test/test_params.cpp test/test_arbiter.cpp
-    test/test_arbitration.cpp
+    test/test_arbitration.cpp test/test_hold.cpp
     test/test_freshness.cpp test/test_stamps.cpp test/test_closed_loop.cpp test/main.cpp)
   target_link_libraries(test_dwa_core tb_dwa_core)
   find_package(rostest REQUIRED)

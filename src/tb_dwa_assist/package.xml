@@ -18,6 +18,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_msgs</depend>
   <depend>tb_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <build_depend>pybind11-dev</build_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>gtest</test_depend>

@@ -5,7 +5,9 @@ release_margin: 0.05       # m: it hands back once the closest return is beyond 
 release_scans: 2           # ... for this many scans in a row (one noisy minimum above it is not enough)
 max_assist_steps: 50       # after this many DWA steps (10 s) it hands back on the paper's rule alone (0: never)
 planner: {min_v: 0.0, max_v: 0.55, max_w: 1.0, acc_v: 2.5, acc_w: 3.2}
-robot: {min_v: 0.0, max_v: 0.22, max_w: 2.84, acc_v: 2.5, acc_w: 3.2}
+robot: {min_v: 0.0, max_v: 0.22, max_w: 2.84, acc_v: 2.5, acc_w: 3.2, max_wheel: 0.2097, wheel_separation: 0.160}
+# robot.max_wheel: the OpenCR firmware clamps each wheel to 265 x 0.229 rpm (BURGER_DXL_LIMIT_MAX_VELOCITY) on a
+# 0.033 m wheel = 0.2097 m/s; arcs beyond it are not sampled (0: no per-wheel limit; docs/method.md)
 period: 0.2                # s: one DQN step
 horizon: 1.7               # s of arc simulated per sample
 dt: 0.1                    # s between arc samples
@@ -43,4 +45,5 @@ escape_speed: 0.1          # m/s: forward or back, straight or turning, whicheve
 rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
 backup_margin: 0.02        # m beyond the clearance a back-up goes on to, once started
+teleop_timeout: 2.0        # s (wall): a teleop/cmd_vel command drives this long, the episode held (e_stop: held still)
 sync_to_clock: true        # lockstep: decide on the scan stamped "now" (false on a robot)

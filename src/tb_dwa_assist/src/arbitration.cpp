@@ -30,6 +30,8 @@ const char* controllerName(Controller controller) {
       return "drive_home";
     case Controller::kStop:
       return "stop";
+    case Controller::kHeld:
+      return "held";
   }
   return "?";
 }
@@ -51,9 +53,16 @@ AssistCommand Arbitration::assistCommand(const ArbiterInput& in, Point target, b
   return assist_.command({*in.pose, in.current, in.scan, in.now, target, has_goal, drive_home});
 }
 
+namespace {
+Decision held(const Hold& hold, double closest) {
+  return {Controller::kHeld, hold.reason, hold.cmd, closest, std::nullopt};
+}
+}  // namespace
+
 Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
   Decision d;
   d.closest = closestReturn(in.scan);
+  if (in.hold) return held(*in.hold, d.closest);
   if (!std::isfinite(dqn.v) || !std::isfinite(dqn.w)) {
     d.reason = "non-finite DQN command";
     return d;
@@ -89,6 +98,10 @@ DriveHomeDecision Arbitration::driveHomeStep(DriveHome& home, const DriveHomeSte
   DriveHomeDecision out;
   out.decision.controller = Controller::kDriveHome;
   out.decision.closest = closestReturn(in.scan);
+  if (in.hold && !step.preempt_requested) {
+    out.decision = held(*in.hold, out.decision.closest);
+    return out;
+  }
   out.outcome = home.judge(step, assist_);
   if (out.outcome != DriveHomeOutcome::kContinue) return out;
   if (!step.fresh || !in.pose) {

@@ -16,6 +16,7 @@ DwaPlanner::DwaPlanner(DwaConfig config) : config_(config) {
   require(config.period > 0.0 && config.horizon > 0.0 && config.dt > 0.0, "period, horizon and dt must be > 0");
   require(config.planner.acc_v > 0.0 && config.robot.acc_v > 0.0, "acc_v must be > 0");
   require(config.footprint.radius > 0.0, "robot_radius must be > 0");
+  require(config.robot.wheel_separation > 0.0 && config.planner.wheel_separation > 0.0, "wheel_separation must be > 0");
 }
 
 DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Point& target,
@@ -23,8 +24,9 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
   const DwaConfig& c = config_;
   DwaResult result;
   const Window win = dynamicWindow(current, c.planner, c.robot, c.period);
-  const double v_max = std::min(c.planner.max_v, c.robot.max_v);
+  const double v_max = std::min(topSpeed(c.planner), topSpeed(c.robot));
   for (const Velocity& vel : sampleWindow(win, c.v_samples, c.w_samples)) {
+    if (!executable(vel, c.robot) || !executable(vel, c.planner)) continue;  // the firmware would bend the arc
     // Standing still is never a plan: it is where DWA's local minima leave a robot (the arbiter stops by itself
     // when the goal is reached).
     if (std::abs(vel.v) < 1e-3 && std::abs(vel.w) < c.min_turn) continue;

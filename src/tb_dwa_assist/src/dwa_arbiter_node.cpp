@@ -2,9 +2,11 @@
 // distance (paper §3.4, Fig. 3b); drives the robot home between episodes. Here: topics, the lockstep wait, tf and
 // the action; messages and parameters are translated in ros_conversions, and the policy is the tb_dwa_core library.
 #include <actionlib/server/simple_action_server.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DriveHomeAction.h>
 #include <tf2_msgs/TFMessage.h>
@@ -36,12 +38,17 @@ class Arbiter {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
     candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
+    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
     ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     map_sub_ = nh.subscribe("map", 1, &Arbiter::onMap, this);
     scan_sub_ = nh.subscribe("scan", 5, &Arbiter::onScan, this, fast);
     odom_sub_ = nh.subscribe("odom", 20, &Arbiter::onOdom, this, fast);
     goal_sub_ = nh.subscribe("goal", 5, &Arbiter::onGoal, this);
     dqn_sub_ = nh.subscribe("dql/cmd_vel", 20, &Arbiter::onDqn, this, fast);
+    // A person ahead of every controller (hold.hpp): teleop on its own topic, so it never fights the arbiter on
+    // /cmd_vel (turtlebot3_teleop_key cmd_vel:=teleop/cmd_vel).
+    estop_sub_ = nh.subscribe("e_stop", 5, &Arbiter::onEstop, this);
+    teleop_sub_ = nh.subscribe("teleop/cmd_vel", 5, &Arbiter::onTeleop, this, fast);
     // Only to know when map -> odom last arrived (tf2's buffer keeps stamps, not arrival times).
     tf_sub_ = nh.subscribe("/tf", 100, &Arbiter::onTf, this);
     tf_static_sub_ = nh.subscribe("/tf_static", 10, &Arbiter::onTfStatic, this);
@@ -126,6 +133,24 @@ class Arbiter {
     action_->start();
   }
 
+  void onEstop(const std_msgs::Bool& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.data == estop_) return;
+    estop_ = m.data;
+    ROS_WARN("dwa_arbiter: e-stop %s", estop_ ? "pressed: holding the robot still" : "released");
+    if (estop_) cmd_pub_.publish(geometry_msgs::Twist());  // at once, not at the next command
+  }
+
+  void onTeleop(const geometry_msgs::Twist& t) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!teleop_)
+      ROS_INFO("dwa_arbiter: teleop drives; the episode is held (%.1f s after its last command)", p_.teleop_timeout);
+    teleop_ = tb::Velocity{t.linear.x, t.angular.z};
+    teleop_wall_ = ros::WallTime::now();
+    // On a robot at once; in lockstep every /cmd_vel steps the simulator, so only in answer to the DQN's commands.
+    if (!p_.sync_to_clock && !estop_) cmd_pub_.publish(tb::twist(tb::holdOf(overrides(), p_.teleop_timeout)->cmd));
+  }
+
   void onTf(const tf2_msgs::TFMessageConstPtr& m) { noteMapToOdom(*m, false); }
   void onTfStatic(const tf2_msgs::TFMessageConstPtr& m) { noteMapToOdom(*m, true); }
 
@@ -191,7 +216,11 @@ class Arbiter {
   tb::ArbiterInput inputs(const std::optional<tb::Pose2D>& pose, std::optional<std::string> why) const {
     const tb::Velocity current =
         odom_ ? tb::Velocity{odom_->twist.twist.linear.x, odom_->twist.twist.angular.z} : tb::Velocity{};
-    return {scanView(), pose, current, clockNow().toSec(), std::move(why)};
+    return {scanView(), pose, current, clockNow().toSec(), std::move(why), tb::holdOf(overrides(), p_.teleop_timeout)};
+  }
+
+  tb::Overrides overrides() const {
+    return {estop_, teleop_, teleop_ ? (ros::WallTime::now() - teleop_wall_).toSec() : 0.0};
   }
 
   // Why the sensors (or the pose, with tf's `pose_why`) cannot be used now; nothing when they can.
@@ -205,7 +234,7 @@ class Arbiter {
     if (odom_) ages.odom = (now - odom_->header.stamp).toSec(), ages.odom_wall = (wall - odom_wall_).toSec();
     if (!map_odom_wall_.isZero()) ages.map_odom_wall = (wall - map_odom_wall_).toSec();
     ages.map_odom_static = map_odom_static_;
-    if (!p_.sync_to_clock) ages.skew = skew_.estimate();
+    if (!p_.sync_to_clock) ages.skew = skew_.estimate(), ages.skew_pending = !ages.skew;
     if (std::optional<std::string> reason = tb::staleReason(ages, p_)) return reason;
     if (!pose) return pose_why;
     return std::nullopt;
@@ -253,6 +282,37 @@ class Arbiter {
     state.dqn_steps = core_.dqnSteps();
     cmd_pub_.publish(state.cmd);
     state_pub_.publish(state);
+    diagnose(d);
+  }
+
+  // The arbiter's state for rqt_robot_monitor and bags: OK while the DQN or the DWA drive, WARN while a person holds
+  // the robot, ERROR while it is stopped (the reason says why). On each change, and once a second (wall) otherwise.
+  void diagnose(const tb::Decision& d) {
+    using S = diagnostic_msgs::DiagnosticStatus;
+    const bool stop = d.controller == tb::Controller::kStop, held = d.controller == tb::Controller::kHeld;
+    const std::uint8_t level = stop ? S::ERROR : held ? S::WARN : S::OK;
+    const std::string message = stop || held ? d.reason : tb::controllerName(d.controller);
+    const ros::WallTime wall = ros::WallTime::now();
+    if (level == diag_level_ && message == diag_message_ && (wall - diag_wall_).toSec() < 1.0) return;
+    diag_level_ = level, diag_message_ = message, diag_wall_ = wall;
+    diagnostic_msgs::DiagnosticArray array;
+    array.header.stamp = ros::Time::now();
+    S status;
+    status.level = level;
+    status.name = "dwa_arbiter: control";
+    status.message = message;
+    auto value = [&](const std::string& key, const std::string& v) {
+      diagnostic_msgs::KeyValue kv;
+      kv.key = key, kv.value = v;
+      status.values.push_back(kv);
+    };
+    value("controller", tb::controllerName(d.controller));
+    value("closest_obstacle", std::to_string(d.closest));
+    value("takeovers", std::to_string(core_.takeover().takeovers()));
+    value("dwa_steps", std::to_string(core_.dwaSteps()));
+    value("dqn_steps", std::to_string(core_.dqnSteps()));
+    array.status.push_back(status);
+    diagnostics_pub_.publish(array);
   }
 
   // --- drive home ------------------------------------------------------------------------------------------------
@@ -278,6 +338,9 @@ class Arbiter {
     bool answered = waitForScanAfter(lock, before) || !p_.sync_to_clock;
     lock.unlock();
     const ros::WallTime wall_start = ros::WallTime::now();
+    double held = 0.0, held_wall = 0.0;  // s: a person held the robot (sim, wall): not the drive's time
+    ros::Time last_clock = clockNow();
+    ros::WallTime last_wall = wall_start;
     tb_msgs::DriveHomeResult result;
     bool started = false;             // result.start holds the first pose known
     std::string controller = "none";  // what drove the last command
@@ -288,10 +351,14 @@ class Arbiter {
       if (scan_) used_scan_ = scan_->header.stamp;
       const tb::ArbiterInput in =
           inputs(pose, answered ? stale(pose, why) : "no new /scan within 0.5 s (wall) of the last command");
+      const ros::Time clock = clockNow();
+      const ros::WallTime wall = ros::WallTime::now();
+      if (in.hold) held += (clock - last_clock).toSec(), held_wall += (wall - last_wall).toSec();
+      last_clock = clock, last_wall = wall;
       const tb::DriveHomeDecision d =
           core_.driveHomeStep(home,
                               {pose, !in.stale, action_->isPreemptRequested(), time_jumped_,
-                               (clockNow() - start).toSec(), (ros::WallTime::now() - wall_start).toSec()},
+                               (clock - start).toSec() - held, (wall - wall_start).toSec() - held_wall},
                               in);
       result.distance = home.status().remaining;
       if (pose && !started) {
@@ -307,7 +374,7 @@ class Arbiter {
         return;
       }
       controller = d.decision.reason;
-      if (in.stale) {
+      if (in.stale || in.hold) {
         // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
         // (sim time) in a moment of wall time, before the missing node is back.
         lock.unlock();
@@ -341,8 +408,8 @@ class Arbiter {
   const tb::ArbiterParams p_;
   tb::TfPoses poses_;
   std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
-  ros::Publisher cmd_pub_, state_pub_, candidates_pub_;
-  ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_;
+  ros::Publisher cmd_pub_, state_pub_, candidates_pub_, diagnostics_pub_;
+  ros::Subscriber map_sub_, scan_sub_, odom_sub_, goal_sub_, dqn_sub_, tf_sub_, tf_static_sub_, estop_sub_, teleop_sub_;
   tb::Arbitration core_;
   tb::ClockSkew skew_;
   ros::WallTime skew_warned_;
@@ -354,6 +421,12 @@ class Arbiter {
   ros::WallTime scan_wall_, odom_wall_, map_odom_wall_;  // when each last arrived
   bool map_odom_static_ = false;
   bool time_jumped_ = false;  // a scan went back in time since the drive home started
+  bool estop_ = false;
+  std::optional<tb::Velocity> teleop_;  // the latest teleop command, and when it arrived
+  ros::WallTime teleop_wall_;
+  std::uint8_t diag_level_ = 255;  // the last /diagnostics status sent, and when
+  std::string diag_message_;
+  ros::WallTime diag_wall_;
   std::atomic<bool> driving_home_{false};
 };
 

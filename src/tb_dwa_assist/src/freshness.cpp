@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace tb_dwa_assist {
 
@@ -12,12 +13,11 @@ void ClockSkew::add(double age) {
 }
 
 std::optional<double> ClockSkew::estimate() const {
-  if (ages_.empty()) return std::nullopt;
-  const double smallest = *std::min_element(ages_.begin(), ages_.end());
-  // A negative age is proof on its own: transport cannot make a message arrive before it was stamped. It is the
-  // dangerous direction (old data looks fresh), so it counts from the first scan.
-  if (ages_.size() < needed_ && smallest >= 0.0) return std::nullopt;
-  return smallest;
+  if (ages_.size() < needed_) return std::nullopt;
+  std::vector<double> sorted(ages_.begin(), ages_.end());
+  const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), mid, sorted.end());
+  return *mid;
 }
 
 std::optional<std::string> staleReason(const SensorAges& ages, const ArbiterParams& p) {
@@ -40,6 +40,8 @@ std::optional<std::string> staleReason(const SensorAges& ages, const ArbiterPara
   if (ages.map_odom_wall && !ages.map_odom_static && *ages.map_odom_wall > p.wall_timeout)
     return "no tf " + p.map_frame + " -> " + p.odom_frame + " for " + std::to_string(p.wall_timeout) +
            " s (wall): is SLAM running?";
+  // Until then a clock far behind would make old data look fresh.
+  if (ages.skew_pending) return "measuring the clock skew to the /scan stamps (the first scans)";
   return std::nullopt;
 }
 

@@ -38,6 +38,8 @@ const std::map<std::string, Real>& reals() {
       positive(ns + "/max_w", [limits](ArbiterParams& p) -> double& { return limits(p).max_w; });
       positive(ns + "/acc_v", [limits](ArbiterParams& p) -> double& { return limits(p).acc_v; });
       positive(ns + "/acc_w", [limits](ArbiterParams& p) -> double& { return limits(p).acc_w; });
+      non_negative(ns + "/max_wheel", [limits](ArbiterParams& p) -> double& { return limits(p).max_wheel; });
+      positive(ns + "/wheel_separation", [limits](ArbiterParams& p) -> double& { return limits(p).wheel_separation; });
     }
     positive("period", [](ArbiterParams& p) -> double& { return p.dwa.period; });
     positive("horizon", [](ArbiterParams& p) -> double& { return p.dwa.horizon; });
@@ -74,6 +76,7 @@ const std::map<std::string, Real>& reals() {
     non_negative("escape_gap", [](ArbiterParams& p) -> double& { return p.escape_gap; });
     non_negative("escape_speed", [](ArbiterParams& p) -> double& { return p.escape_speed; });
     non_negative("rotate_threshold", [](ArbiterParams& p) -> double& { return p.rotate_threshold; });
+    positive("teleop_timeout", [](ArbiterParams& p) -> double& { return p.teleop_timeout; });
     return t;
   }();
   return table;

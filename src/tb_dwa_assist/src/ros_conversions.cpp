@@ -90,7 +90,8 @@ static_assert(static_cast<int>(Controller::kDqn) == tb_msgs::ArbiterState::DQN &
               static_cast<int>(Controller::kRecovery) == tb_msgs::ArbiterState::RECOVERY &&
               static_cast<int>(Controller::kRotate) == tb_msgs::ArbiterState::ROTATE &&
               static_cast<int>(Controller::kDriveHome) == tb_msgs::ArbiterState::DRIVE_HOME &&
-              static_cast<int>(Controller::kStop) == tb_msgs::ArbiterState::STOP);
+              static_cast<int>(Controller::kStop) == tb_msgs::ArbiterState::STOP &&
+              static_cast<int>(Controller::kHeld) == tb_msgs::ArbiterState::HELD);
 
 std::uint8_t controllerConstant(Controller c) { return static_cast<std::uint8_t>(c); }
 

@@ -5,9 +5,21 @@
 
 namespace tb_dwa_assist {
 
+double topSpeed(const Limits& l) { return l.max_wheel > 0.0 ? std::min(l.max_v, l.max_wheel) : l.max_v; }
+
+namespace {
+double topTurn(const Limits& l) {
+  return l.max_wheel > 0.0 ? std::min(l.max_w, l.max_wheel / (0.5 * l.wheel_separation)) : l.max_w;
+}
+}  // namespace
+
+bool executable(const Velocity& vel, const Limits& l) {
+  return l.max_wheel <= 0.0 || std::abs(vel.v) + std::abs(vel.w) * 0.5 * l.wheel_separation <= l.max_wheel + 1e-9;
+}
+
 Window dynamicWindow(const Velocity& current, const Limits& planner, const Limits& robot, double period) {
-  const double v_min = std::max(planner.min_v, robot.min_v), v_max = std::min(planner.max_v, robot.max_v);
-  const double w_max = std::min(planner.max_w, robot.max_w);
+  const double v_min = std::max(planner.min_v, robot.min_v), v_max = std::min(topSpeed(planner), topSpeed(robot));
+  const double w_max = std::min(topTurn(planner), topTurn(robot));
   const double acc_v = std::min(planner.acc_v, robot.acc_v), acc_w = std::min(planner.acc_w, robot.acc_w);
   // A current velocity outside the limits (the DQN turns at 1.5 rad/s, the planner allows 1.0) is clamped first,
   // so the window is never empty.

@@ -71,8 +71,23 @@ TEST(Dwa, DrivesTowardAnOpenTarget) {
   DwaPlanner dwa{DwaConfig{}};
   const DwaResult r = dwa.plan({0, 0, 0}, {0.1, 0.0}, {1.0, 0.0}, field);
   ASSERT_TRUE(r.found);
-  EXPECT_NEAR(r.cmd.v, 0.22, 1e-9);
+  EXPECT_NEAR(r.cmd.v, 0.2097, 1e-9);  // the Burger's wheels, below its 0.22 m/s max_v
   EXPECT_NEAR(r.cmd.w, 0.0, 0.05);
+}
+
+TEST(Dwa, EveryArcItScoresIsOneTheWheelsCanDrive) {
+  // Turning hard toward a target behind: without the wheels' limit the best arcs need one wheel above 0.21 m/s.
+  ObstacleField field({0, 0}, 1.5, 0.02);
+  field.build();
+  DwaConfig cfg;
+  cfg.planner.max_w = 2.84;
+  const DwaResult r = DwaPlanner{cfg}.plan({0, 0, 0}, {0.15, 1.5}, {-1.0, 0.3}, field);
+  ASSERT_TRUE(r.found);
+  for (const auto& c : r.candidates) EXPECT_TRUE(executable(c.vel, cfg.robot)) << c.vel.v << " " << c.vel.w;
+  cfg.robot.max_wheel = 0.0;  // as before: the best arc is one the firmware would bend
+  const DwaResult unlimited = DwaPlanner{cfg}.plan({0, 0, 0}, {0.15, 1.5}, {-1.0, 0.3}, field);
+  ASSERT_TRUE(unlimited.found);
+  EXPECT_FALSE(executable(unlimited.cmd, DwaConfig{}.robot));
 }
 
 TEST(Dwa, ParallelToOrApproachingAWallItPicksAnArcThatMovesAway) {
@@ -93,7 +108,10 @@ TEST(Dwa, ParallelToOrApproachingAWallItPicksAnArcThatMovesAway) {
     const DwaResult r = dwa.plan(pose, {0.15, 0.0}, {0.1, 3.0}, field);
     ASSERT_TRUE(r.found) << k.yaw;
     const auto& best = r.candidates[static_cast<std::size_t>(r.best)];
-    EXPECT_GT(best.vel.w, 0.0) << k.yaw;  // to the left, off the wall
+    // Never toward the wall; approaching it, to the left, off it. (Parallel on the edge, straight on at the wheels'
+    // top speed, where no turning arc is executable, scores about as well as the slightly left arcs below it.)
+    EXPECT_GE(best.vel.w, 0.0) << k.yaw;
+    if (k.yaw != M_PI / 2) EXPECT_GT(best.vel.w, 0.0) << k.yaw;
     const Clearance straight =
         clearanceAlong(simulateArc(pose, {0.15, 0.0}, cfg.horizon, cfg.dt), field, cfg.footprint, cfg.clearance_cap);
     // Never closer by the end of the arc; approaching, farther from it along the whole arc than going straight on.

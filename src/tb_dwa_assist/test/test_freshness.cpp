@@ -62,27 +62,28 @@ TEST(Freshness, ALostSlamCorrectionStopsUnlessStaticOrNeverSeen) {
   EXPECT_FALSE(staleReason(a, p).has_value());
 }
 
-TEST(ClockSkew, TheSmallestArrivalAgeOverTheWindow) {
-  ClockSkew skew(4, 3);
+TEST(ClockSkew, TheMedianArrivalAgeOverTheWindow) {
+  ClockSkew skew(5, 3);
   skew.add(0.72);
   skew.add(0.71);
   EXPECT_FALSE(skew.estimate().has_value());  // too few scans to say
-  skew.add(0.75);
+  skew.add(-0.4);                             // now() lagging for one scan: not a skew
   ASSERT_TRUE(skew.estimate().has_value());
-  EXPECT_DOUBLE_EQ(*skew.estimate(), 0.71);  // latency only adds
-  for (double age : {0.8, 0.8, 0.8, 0.8}) skew.add(age);
+  EXPECT_DOUBLE_EQ(*skew.estimate(), 0.71);
+  for (double age : {0.8, 0.8, 0.8, 0.8, 0.9}) skew.add(age);
   EXPECT_DOUBLE_EQ(*skew.estimate(), 0.8);  // the window moved on
   skew.reset();
   EXPECT_FALSE(skew.estimate().has_value());
 }
 
-TEST(ClockSkew, AScanFromTheFutureCountsAtOnce) {
-  ClockSkew skew(25, 5);
-  skew.add(0.65);
-  EXPECT_FALSE(skew.estimate().has_value());  // could be latency
-  skew.add(-0.68);                            // cannot be: this clock is at least 0.68 s behind
-  ASSERT_TRUE(skew.estimate().has_value());
-  EXPECT_DOUBLE_EQ(*skew.estimate(), -0.68);
+TEST(ClockSkew, ARobotIsNotDrivenBeforeTheSkewIsMeasured) {
+  ArbiterParams p;
+  p.sync_to_clock = false;
+  SensorAges a = allFresh();
+  a.skew_pending = true;
+  EXPECT_EQ(staleReason(a, p), "measuring the clock skew to the /scan stamps (the first scans)");
+  a.scan.reset();  // a missing sensor is said first
+  EXPECT_EQ(staleReason(a, p), "no /scan younger than 0.500000 s");
 }
 
 TEST(ClockSkew, BeyondTheSensorTimeoutEitherWayTheArbiterRefusesAndSaysWhy) {

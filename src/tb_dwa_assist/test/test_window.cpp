@@ -34,3 +34,18 @@ TEST(Window, SamplesIncludeCornersAndStandingStill) {
   for (const auto& s : samples) rest_turn |= s.v == 0.0 && s.w != 0.0;
   EXPECT_TRUE(rest_turn);
 }
+
+TEST(Window, TheWheelsLimitSpeedAndTurnTogether) {
+  // The Burger: the OpenCR firmware clamps each wheel to 0.2097 m/s, 0.16 m apart.
+  const Limits robot{0.0, 0.22, 2.84, 2.5, 3.2, 0.2097, 0.16};
+  const Window w = dynamicWindow({0.2, 0.0}, Limits{0.0, 0.55, 3.0, 2.5, 3.2}, robot, 0.2);
+  EXPECT_DOUBLE_EQ(w.v_hi, 0.2097);  // below max_v: straight ahead both wheels are at their limit
+  EXPECT_DOUBLE_EQ(topSpeed(robot), 0.2097);
+  EXPECT_TRUE(executable({0.15, 0.7}, robot));     // wheels 0.094 and 0.206
+  EXPECT_FALSE(executable({0.15, 1.5}, robot));    // the paper's hard turn: the outer wheel would need 0.27
+  EXPECT_FALSE(executable({0.0, 2.84}, robot));    // turning in place at max_w: 0.227 per wheel
+  EXPECT_TRUE(executable({0.0, 2.62}, robot));     // 0.2096 per wheel
+  EXPECT_TRUE(executable({0.15, 1.5}, Limits{}));  // no per-wheel limit: only max_v and max_w
+  const Window turn = dynamicWindow({0.0, 2.8}, Limits{0.0, 0.55, 3.0, 2.5, 3.2}, robot, 0.2);
+  EXPECT_NEAR(turn.w_hi, 0.2097 / 0.08, 1e-12);  // turning in place, the wheels bind before max_w
+}

@@ -6,6 +6,7 @@ uint8 RECOVERY=2              # the DWA side backing out of the clearance or tur
 uint8 ROTATE=3                # driving home: turning in place toward the path first
 uint8 DRIVE_HOME=4            # driving home between episodes (the reason says plan, recovery or rotate)
 uint8 STOP=5                  # nothing driven: a sensor, SLAM's map -> odom or a usable command is missing
+uint8 HELD=6                  # a person holds the robot (e_stop, or teleop/cmd_vel driving): the DQN's step did not run
 uint8 controller              # one of the above
 float64 closest_obstacle      # m, from the latest scan (range_max when nothing is seen)
 geometry_msgs/Twist dqn_cmd   # what the DQN asked for

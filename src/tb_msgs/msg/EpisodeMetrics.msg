@@ -18,5 +18,6 @@ uint32 assisted_steps     # steps driven by another controller (DWA arbiter); 0 
 uint32 takeovers          # times that controller took over from the DQN (runs of assisted steps)
 uint32 assisted_goals     # goals reached on steps that controller drove
 float64 mean_max_q       # the largest Q-value averaged over the episode's greedy steps (NaN: none greedy)
+uint32 held_steps         # steps a person held (e-stop, teleop): not counted in steps, nothing learned from them
 string method
 int64 seed

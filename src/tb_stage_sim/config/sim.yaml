@@ -4,6 +4,8 @@ substeps: 10               # collision-checked arcs per period (0.22 m/s -> 4.4 
 max_linear: 0.22           # m/s, TurtleBot3 Burger
 max_angular: 2.84          # rad/s, TurtleBot3 Burger
 robot_radius: 0.105        # m, turtlebot3_navigation costmap robot_radius
+max_wheel_speed: 0.0       # m/s per wheel, clamped as the OpenCR firmware (0.2097, wheel_limits:=true); 0: none, as Gazebo
+wheel_separation: 0.160    # m
 lidar:
   beams: 360
   angle_min: 0.0

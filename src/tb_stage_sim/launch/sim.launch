@@ -14,6 +14,10 @@
   <arg name="stamp_offset" default="0.0" doc="s added to the sensor stamps, not to /clock: a robot clock ahead of the PC's"/>
   <arg name="static_tf" default="true"
        doc="publish base_footprint -> base_link -> base_scan; false: as turtlebot3_robot.launch, which leaves them to robot_state_publisher"/>
+  <arg name="wheel_limits" default="false"
+       doc="true: each wheel at most 0.2097 m/s, clamped on its own as the Burger's OpenCR firmware does; false: none, as Gazebo"/>
+  <arg name="battery" default="[]"
+       doc="battery_state volts over sim time, [[t, V], ...] (linear between, the last held); []: no battery_state"/>
   <arg name="config" default="$(find tb_stage_sim)/config/sim.yaml" doc="simulator physics and sensor model"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -24,6 +28,7 @@
     <rosparam command="load" file="$(find tb_stage_sim)/config/noise_$(arg noise).yaml" ns="sim"/>
     <rosparam command="load" file="$(find tb_stage_sim)/config/lidar_$(arg lidar_model).yaml" ns="sim/lidar"/>
     <param name="sim/control_period" value="$(arg control_period)"/>
+    <param if="$(arg wheel_limits)" name="sim/max_wheel_speed" value="0.2097"/>
     <param name="sim/lidar/scan_time" value="$(arg control_period)"/>
     <param if="$(eval arg('no_return') != '')" name="sim/lidar/no_return" value="$(arg no_return)"/>
     <param name="world" value="$(arg world)"/>
@@ -35,5 +40,6 @@
     <param name="services" value="$(arg services)"/>
     <param name="static_tf" value="$(arg static_tf)"/>
     <param name="stamp_offset" value="$(arg stamp_offset)"/>
+    <rosparam param="battery" subst_value="true">$(arg battery)</rosparam>
   </node>
 </launch>

@@ -40,6 +40,7 @@ def episode_rows(n=6, method="dynamic", assisted=0):
             "takeovers": 1 if assisted else 0,
             "assisted_goals": i % 2 if assisted else 0,
             "mean_max_q": 0.5 + 0.125 * i,
+            "held_steps": 0,
         }
         for i in range(1, n + 1)
     ]

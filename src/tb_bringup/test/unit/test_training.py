@@ -383,3 +383,52 @@ def test_training_gives_up_after_max_interruptions_in_a_row(make_trainer, tmp_pa
     with pytest.raises(RuntimeError, match="4 attempts at episode 1 interrupted"):
         train(trainer, tmp_path)
     assert rows(tmp_path / "metrics.csv") == []
+
+
+class HeldEnv(FlakyEnv):
+    """The in-process robot with a person holding it for chosen steps: the simulator moves on (a teleop nudge), and
+    the step comes back marked held."""
+
+    def __init__(self, env, held_at_steps):
+        super().__init__(env, ())
+        self.held_at = set(held_at_steps)
+
+    def step(self, action):
+        self.steps += 1
+        result = self.env.step(2)  # whatever the DQN asked: the person drives straight on
+        return dataclasses.replace(result, held=True) if self.steps in self.held_at else result
+
+
+def test_held_steps_are_neither_learned_nor_counted(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 2})
+    trainer.env = HeldEnv(trainer.env, range(5, 15))
+    stored = []
+    add = trainer.replay.add
+    trainer.replay.add = lambda *a, **k: (stored.append(a), add(*a, **k))[1]
+    metrics = train(trainer, tmp_path)
+    assert metrics[0].held_steps == 10 and metrics[1].held_steps == 0
+    assert metrics[-1].env_steps == sum(m.steps for m in metrics) == trainer.env.steps - 10
+    assert len(stored) == metrics[-1].env_steps  # one transition per counted step, none for the held ones
+    assert [int(r["held_steps"]) for r in rows(tmp_path / "metrics.csv")] == [10, 0]
+
+
+def test_a_pause_drops_the_episode_in_play_and_train_resumes_where_it_was(make_trainer, tmp_path):
+    trainer = make_trainer(run={"episodes": 3})
+    original = trainer.env.step
+    calls = {"n": 0}
+
+    def step(action):  # the battery runs low during episode 2
+        calls["n"] += 1
+        if trainer.episode == 1 and calls["n"] > 0 and not hasattr(trainer, "_paused_once"):
+            trainer._paused_once = True
+            trainer.pause_requested = True
+        return original(action)
+
+    trainer.env.step = step
+    first = train(trainer, tmp_path)
+    assert [m.episode for m in first] == [1]
+    assert load_checkpoint(tmp_path / "checkpoint.pt")["counters"][2] == first[0].env_steps
+    trainer.pause_requested = False
+    metrics = train(trainer, tmp_path)
+    assert [m.episode for m in metrics] == [1, 2, 3]
+    assert [int(r["episode"]) for r in rows(tmp_path / "metrics.csv")] == [1, 2, 3]

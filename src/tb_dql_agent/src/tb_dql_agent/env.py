@@ -18,6 +18,9 @@ class StepResult:
     collided: bool  # the simulator reported contact (always False on a robot)
     assisted: bool = False  # another controller (the DWA arbiter) drove this step
     executed: tuple[float, float] | None = None  # (v, w) actually sent when assisted; None: the robot was stopped
+    # A person held the robot (e-stop, teleop) instead: the action did not run, and what the robot did meanwhile is
+    # not its consequence. The loop learns nothing from the step and does not count it; the observation is current.
+    held: bool = False
 
 
 class EpisodeInterruptedError(Exception):

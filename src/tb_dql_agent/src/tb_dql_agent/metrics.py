@@ -34,6 +34,7 @@ class EpisodeMetrics:
     takeovers: int = 0  # times another controller took over from the DQN (runs of assisted steps)
     assisted_goals: int = 0  # goals reached on steps another controller drove
     mean_max_q: float = math.nan  # the largest Q-value, averaged over the episode's greedy steps (NaN: none)
+    held_steps: int = 0  # steps a person held (e-stop, teleop): not in `steps`, nothing learned from them
 
 
 @dataclass(frozen=True)

@@ -80,6 +80,9 @@ class Trainer:
         self.goals_assigned = 0
         self.env_steps = 0
         self.stop_requested = False
+        # The robot needs a break (a low battery): the episode in play is dropped, as on a stop, and train()
+        # returns; the caller resumes it by calling train() again.
+        self.pause_requested = False
         self.interrupted_episodes = 0  # played again after EpisodeInterruptedError (not in metrics)
         self.on_interrupt: Callable[[str], None] | None = None
         self.on_step: Callable[[StepRecord], None] | None = None  # after every step (the ROS node publishes it)
@@ -105,7 +108,7 @@ class Trainer:
                     raise RuntimeError(
                         f"{interrupted} attempts at episode {self.episode + 1} interrupted, the last: {exc}"
                     ) from None
-                if self.stop_requested:
+                if self.stop_requested or self.pause_requested:
                     return None
 
     def _play_episode(self, epsilon: float | None) -> EpisodeMetrics | None:
@@ -115,7 +118,7 @@ class Trainer:
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
         self.env.set_goal(self.task.current_goal())
         self.violations.reset()
-        goals = violations = steps = assisted = takeovers = assisted_goals = 0
+        goals = violations = steps = assisted = takeovers = assisted_goals = held = 0
         was_assisted = False
         assigned = 1
         episode_return = 0.0
@@ -128,6 +131,14 @@ class Trainer:
                 max_q_sum += self.agent.last_max_q
                 greedy_steps += 1
             step = self.env.step(action)
+            if step.held:
+                # A person drove or held the robot: no transition, no step; go on from where it is now.
+                held += 1
+                obs = self.task.observe(step.ranges, step.pose).copy()
+                continues = False
+                if self.stop_requested or self.pause_requested:
+                    return None
+                continue
             # One action for the step's reward, violation streak and transition: the DQN's choice, or on a step the
             # DWA drove the one learner.assisted_replay credits (by default what ran; None: nothing is stored).
             credited = self.credit.action(action, step.assisted, step.executed)
@@ -178,7 +189,7 @@ class Trainer:
             obs = next_obs
             if outcome.done:
                 break
-            if self.stop_requested:
+            if self.stop_requested or self.pause_requested:
                 return None
         if self.learn:
             self.takeover_penalty.flush()
@@ -211,6 +222,7 @@ class Trainer:
             takeovers=takeovers,
             assisted_goals=assisted_goals,
             mean_max_q=max_q_sum / greedy_steps if greedy_steps else math.nan,
+            held_steps=held,
         )
         self.metrics.append(m)
         return m
@@ -317,11 +329,11 @@ def train(
                 greedy.write(greedy_path)
             if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
                 save()
-            if trainer.stop_requested:
+            if trainer.stop_requested or trainer.pause_requested:
                 break
     finally:
         if scalars is not None:
             scalars.close()
     save()
-    trainer.wall_time = time.monotonic() - started
+    trainer.wall_time += time.monotonic() - started  # over every call: a paused run is resumed by calling again
     return trainer.metrics

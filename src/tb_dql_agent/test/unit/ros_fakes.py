@@ -48,7 +48,8 @@ def contact(t: float, collided: bool = False) -> Collision:
 
 
 CONTROLLERS = {"dqn": ArbiterState.DQN, "dwa": ArbiterState.DWA, "recovery": ArbiterState.RECOVERY,
-               "drive_home": ArbiterState.DRIVE_HOME, "stop": ArbiterState.STOP}  # fmt: skip
+               "drive_home": ArbiterState.DRIVE_HOME, "stop": ArbiterState.STOP,
+               "held": ArbiterState.HELD}  # fmt: skip
 
 
 def decision(t: float, controller: str = "dqn", v: float = 0.0, w: float = 0.0, reason: str = "") -> ArbiterState:
@@ -123,11 +124,13 @@ class LockstepRobot:
         controller = self.decide(self.commands) if self.decide else "dqn"
         self.controllers.append(controller)
         self.commands += 1
-        if controller != "stop":
+        if controller == "held":  # a person drives it back (teleop): whatever the DQN asked
+            self.x -= 0.01
+        elif controller != "stop":
             self.x += msg.linear.x * PERIOD
         self.t = round(self.t + PERIOD, 9)
         if self.decide is not None:
-            v = 0.0 if controller == "stop" else msg.linear.x
+            v = 0.0 if controller in ("stop", "held") else msg.linear.x
             self.streams.on_decision(decision(answered, controller, v, msg.angular.z, reason="no scan for 0.8 s"))
         self.publish_observation()
 

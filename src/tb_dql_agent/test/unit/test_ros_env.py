@@ -99,6 +99,17 @@ def test_a_collision_while_held_ends_the_wait():
     assert result.collided and result.assisted and result.executed is None and robot.commands == 2
 
 
+def test_a_person_holds_the_robot_as_long_as_they_like_and_the_step_is_theirs():
+    # Held for longer than the arbiter's own stops may last: no interruption, and the step is marked held.
+    env, robot, cmd = make(decide=lambda k: "held" if 1 <= k <= 6 else "dqn", stop_timeout=0.3)
+    env.reset()
+    result = env.step(FORWARD)
+    assert robot.controllers == ["dqn"] + ["held"] * 6 + ["dqn"]
+    assert result.held and not result.assisted
+    assert close(result.pose[0], -0.06 + command(FORWARD)[0] * PERIOD)  # where the person left it, then one step
+    assert not env.step(FORWARD).held
+
+
 def test_a_step_the_dwa_drove_is_assisted_with_what_was_sent():
     env, _, _ = make(decide=lambda k: "dwa" if k == 1 else "dqn")
     env.reset()

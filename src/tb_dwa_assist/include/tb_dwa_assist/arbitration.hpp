@@ -8,13 +8,14 @@
 #include <string>
 
 #include "tb_dwa_assist/arbiter.hpp"
+#include "tb_dwa_assist/hold.hpp"
 
 namespace tb_dwa_assist {
 
 // What drove a command: tb_msgs/ArbiterState's controller constants, in their order.
-enum class Controller : std::uint8_t { kDqn, kDwa, kRecovery, kRotate, kDriveHome, kStop };
+enum class Controller : std::uint8_t { kDqn, kDwa, kRecovery, kRotate, kDriveHome, kStop, kHeld };
 Controller controllerOf(AssistMode mode);
-const char* controllerName(Controller controller);  // dqn, dwa, recovery, rotate, drive_home, stop
+const char* controllerName(Controller controller);  // dqn, dwa, recovery, rotate, drive_home, stop, held
 
 // What the arbiter knows when a command is due.
 struct ArbiterInput {
@@ -23,6 +24,7 @@ struct ArbiterInput {
   Velocity current;                  // odometry's velocity
   double now = 0.0;                  // s: the controller's clock
   std::optional<std::string> stale;  // why the sensors cannot be used (ArbiterState.reason); nothing: usable
+  std::optional<Hold> hold;          // a person's e-stop or teleop, before anything else; nothing: none
 };
 
 struct Decision {
@@ -49,14 +51,16 @@ class Arbitration {
   // Time went back (a restarted simulator): no takeover in progress, the controller starts over.
   void restart();
 
-  // The command for the DQN's `dqn`: a stop when it is not finite or the sensors are stale or the pose unknown (the
-  // takeover rule is not consulted then), the DWA's while the takeover rule says so, else the DQN's own.
+  // The command for the DQN's `dqn`: the hold's while a person holds the robot; a stop when it is not finite or the
+  // sensors are stale or the pose unknown (the takeover rule is not consulted then), the DWA's while the takeover rule
+  // says so, else the DQN's own.
   Decision decide(const ArbiterInput& in, Velocity dqn);
 
   // A drive home starts: the controller forgets the last episode.
   DriveHome startDriveHome(Point target, double tolerance, double timeout);
   // One step of it: its outcome on `step`, and while it goes on, the command (the DWA's with usable sensors, a stop
-  // with the stale reason otherwise). Time inputs are the step's; `in.stale` is what makes `step.fresh` false.
+  // with the stale reason otherwise). Time inputs are the step's; `in.stale` is what makes `step.fresh` false. While
+  // held the drive is neither judged nor driven (the caller leaves the held time out of `step`'s elapsed times).
   DriveHomeDecision driveHomeStep(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in);
 
   const ArbiterParams& params() const { return params_; }

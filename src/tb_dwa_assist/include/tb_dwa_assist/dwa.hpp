@@ -10,11 +10,11 @@
 namespace tb_dwa_assist {
 
 struct DwaConfig {
-  Limits planner;                           // paper Table 2
-  Limits robot{0.0, 0.22, 2.84, 2.5, 3.2};  // TurtleBot3 Burger
-  double period = 0.2;                      // control period (s): one DQN step
-  double horizon = 1.7;                     // arc simulation time (s)
-  double dt = 0.1;                          // arc sampling step (s)
+  Limits planner;                                          // paper Table 2
+  Limits robot{0.0, 0.22, 2.84, 2.5, 3.2, 0.2097, 0.160};  // TurtleBot3 Burger (wheels: OpenCR firmware)
+  double period = 0.2;                                     // control period (s): one DQN step
+  double horizon = 1.7;                                    // arc simulation time (s)
+  double dt = 0.1;                                         // arc sampling step (s)
   int v_samples = 20;
   int w_samples = 40;
   double c1 = 1.0, c2 = 2.0, c3 = 0.2, c4 = 0.2;  // eq. 3 weights; c2..c4 are Fox et al.'s alpha, beta, gamma

@@ -17,18 +17,18 @@ struct SensorAges {
   std::optional<double> map_odom_wall;      // s (wall) since tf map -> odom last arrived; nothing: never seen
   bool map_odom_static = false;             // map -> odom came on /tf_static: it never needs repeating
   std::optional<double> skew;               // s: ClockSkew's estimate (robot mode); nothing: not measured
+  bool skew_pending = false;                // robot mode, too few scans for the estimate yet: not driven
 };
 
-// How far the sensor's stamps run from this computer's clock, measured from the messages themselves: the smallest
-// age on arrival (now - stamp) over the last `window` scans. Transport only adds to an age, so the smallest is the
-// skew plus the shortest latency. Positive: this clock is ahead (fresh data looks old, the robot never moves);
-// negative: behind (old data looks fresh). A positive age could be latency, so it takes `needed` scans; a negative
-// one is this clock behind by at least that much, from the first scan.
+// How far the sensor's stamps run from this computer's clock, measured from the messages themselves: the median age
+// on arrival (now - stamp) over the last `window` scans, the skew plus a typical latency. Not the smallest: now()
+// can lag as well (with a simulator's /clock under load), and one such scan would read as a skew. Positive: this
+// clock is ahead (fresh data looks old, the robot never moves); negative: behind (old data looks fresh).
 class ClockSkew {
  public:
   explicit ClockSkew(std::size_t window = 25, std::size_t needed = 5) : window_(window), needed_(needed) {}
   void add(double age);
-  std::optional<double> estimate() const;  // nothing before `needed` scans, unless one arrived "before" its stamp
+  std::optional<double> estimate() const;  // nothing before `needed` scans
   void reset() { ages_.clear(); }
 
  private:

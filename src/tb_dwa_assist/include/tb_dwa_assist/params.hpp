@@ -43,6 +43,8 @@ struct ArbiterParams {
   double escape_gap = 0.05;       // m: recovering with less gap than this, first move out (escapeCommand)
   double escape_speed = 0.1;      // m/s of that move, forward or back (0: never; turn toward free space only)
   double rotate_threshold = 1.0;  // rad: driving home, turn in place first when the path is this far off (0: never)
+  // A person
+  double teleop_timeout = 2.0;  // s (wall): a teleop/cmd_vel command drives (and holds the episode) this long
 
   // The Burger with its LiDAR disc kept clear: the DQN ends an episode when a scan range drops below its collision
   // distance, measured from the LiDAR 3.2 cm behind the centre; 0.15 m on the field, whose distances read 1.4 cells

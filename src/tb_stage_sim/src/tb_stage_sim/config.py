@@ -9,6 +9,7 @@ from pathlib import Path
 from tb_common import burger
 from tb_common.config import ConfigError, constraint, load, non_negative, positive
 from tb_common.paths import share
+from tb_stage_sim.battery import is_profile
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,10 @@ class SimConfig:
     max_linear: float = field(default=burger.MAX_LINEAR, metadata=constraint(positive, "> 0 (m/s)"))
     max_angular: float = field(default=burger.MAX_ANGULAR, metadata=constraint(positive, "> 0 (rad/s)"))
     robot_radius: float = field(default=burger.RADIUS, metadata=constraint(positive, "> 0 (m)"))
+    # Each wheel's speed limit, applied as the OpenCR firmware does (burger.MAX_WHEEL); 0: none, as Gazebo's diff
+    # drive, where the paper trained.
+    max_wheel_speed: float = field(default=0.0, metadata=constraint(non_negative, ">= 0 (m/s)"))
+    wheel_separation: float = field(default=burger.WHEEL_SEPARATION, metadata=constraint(positive, "> 0 (m)"))
     lidar: LidarConfig = field(default_factory=LidarConfig)
     odom_noise: OdometryNoiseConfig = field(default_factory=OdometryNoiseConfig)
 
@@ -110,6 +115,9 @@ class SimNodeConfig:
     static_tf: bool = True
     # s added to every sensor stamp (scan, odometry, tf), not to /clock: a robot whose clock runs ahead of the PC's
     stamp_offset: float = field(default=0.0, metadata=constraint(non_negative, ">= 0 (s)"))
+    # battery_state (sensor_msgs/BatteryState) as turtlebot3_core publishes it, scripted: [[sim s, volts], ...]
+    # (linear between the points, the last held); empty: none
+    battery: tuple = field(default=(), metadata=constraint(is_profile, "[[t, volts], ...], t increasing, volts > 0"))
     world_frame: str = "world"
     odom_frame: str = "odom"
     base_frame: str = "base_footprint"

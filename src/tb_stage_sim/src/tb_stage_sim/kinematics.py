@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from tb_common import se2
+from tb_common import burger, se2
 
 # tb_common's wrap, compiled for the kernels below that call it
 wrap_angle = njit(cache=True)(se2.wrap_angle)
@@ -31,19 +31,34 @@ class CommandCheck:
     linear: float
     angular: float
     problem: str  # empty when the command was used as given
+    wheel_limited: bool = False  # a wheel was clamped to its limit: the robot drives (linear, angular) instead
 
 
-def check_command(v: float, w: float, max_linear: float, max_angular: float) -> CommandCheck:
-    """Refuse non-finite commands (robot stops), clamp out-of-limit ones; `problem` says which and why."""
+def check_command(
+    v: float,
+    w: float,
+    max_linear: float,
+    max_angular: float,
+    max_wheel: float = 0.0,
+    wheel_separation: float = burger.WHEEL_SEPARATION,
+) -> CommandCheck:
+    """Refuse non-finite commands (robot stops), clamp out-of-limit ones; `problem` says which and why. Then, with
+    `max_wheel` > 0, clamp each wheel's speed on its own, as the OpenCR firmware does: a turn too hard for the outer
+    wheel runs slower and wider, and that is not a mistake of the command's (no problem)."""
     if not (math.isfinite(v) and math.isfinite(w)):
         return CommandCheck(0.0, 0.0, f"non-finite command (linear.x={v}, angular.z={w}) refused; stopping")
     cv = min(max_linear, max(-max_linear, v))
     cw = min(max_angular, max(-max_angular, w))
+    problem = ""
     if cv != v or cw != w:
-        return CommandCheck(
-            cv,
-            cw,
+        problem = (
             f"command (linear.x={v:.3f}, angular.z={w:.3f}) clamped to limits "
-            f"(|v| <= {max_linear}, |w| <= {max_angular}): ({cv:.3f}, {cw:.3f})",
+            f"(|v| <= {max_linear}, |w| <= {max_angular}): ({cv:.3f}, {cw:.3f})"
         )
-    return CommandCheck(v, w, "")
+    if max_wheel > 0.0:
+        half = 0.5 * wheel_separation
+        left, right = cv - cw * half, cv + cw * half
+        cl, cr = min(max_wheel, max(-max_wheel, left)), min(max_wheel, max(-max_wheel, right))
+        if cl != left or cr != right:
+            return CommandCheck(0.5 * (cl + cr), (cr - cl) / wheel_separation, problem, True)
+    return CommandCheck(cv, cw, problem)

@@ -31,6 +31,7 @@ class StepResult:
     collided: bool
     contact: tuple[float, float] | None
     command_problem: str  # empty when the command was used as given
+    driven: tuple[float, float] | None = None  # what the wheels drove instead, when one was at its limit
 
 
 class Simulator:
@@ -89,7 +90,7 @@ class Simulator:
     def step(self, v: float, w: float) -> StepResult:
         """Drive (v, w) for one control period with collision checks at every substep."""
         cfg = self.config
-        cmd = check_command(v, w, cfg.max_linear, cfg.max_angular)
+        cmd = check_command(v, w, cfg.max_linear, cfg.max_angular, cfg.max_wheel_speed, cfg.wheel_separation)
         dt = cfg.control_period
         x, y, th, driven, collided, cx, cy = advance(
             self._x,
@@ -106,7 +107,8 @@ class Simulator:
         self._x, self._y, self._th = x, y, th
         self._update_odometry(cmd.linear, cmd.angular, driven)
         self.time_ns += self.period_ns
-        return StepResult(self.time_ns, collided, (cx, cy) if collided else None, cmd.problem)
+        driven_cmd = (cmd.linear, cmd.angular) if cmd.wheel_limited else None
+        return StepResult(self.time_ns, collided, (cx, cy) if collided else None, cmd.problem, driven_cmd)
 
     def _update_odometry(self, v: float, w: float, driven: float) -> None:
         noise = self.config.odom_noise

@@ -1,7 +1,7 @@
 import pytest
 
 from tb_common.config import ConfigError, from_dict
-from tb_stage_sim.config import SimConfig
+from tb_stage_sim.config import SimConfig, SimNodeConfig
 
 
 def test_defaults_are_the_burger_and_lds01():
@@ -32,3 +32,18 @@ def test_partial_nested_dict():
 def test_bad_values_name_the_field(data, message):
     with pytest.raises(ConfigError, match=message):
         from_dict(SimConfig, data, source="sim.yaml")
+
+
+def test_a_scripted_battery():
+    from tb_stage_sim.battery import is_profile, voltage_at
+
+    profile = [[0, 12.0], [10, 11.0], [20, 11.0], [21, 12.4]]
+    assert is_profile(profile) and is_profile([])
+    assert [voltage_at(profile, t) for t in (0, 5, 15, 20.5, 99)] == pytest.approx([12.0, 11.5, 11.0, 11.7, 12.4])
+    for bad in ([[0, 12], [0, 11]], [[5, 12], [1, 11]], [[0, -1]], [[0, float("nan")]], [[0]], ["x"]):
+        assert not is_profile(bad), bad
+
+
+def test_a_bad_battery_profile_names_the_field():
+    with pytest.raises(ConfigError, match="battery"):
+        from_dict(SimNodeConfig, {"battery": [[1, 12.0], [0, 11.0]]}, source="~", prefix="~")

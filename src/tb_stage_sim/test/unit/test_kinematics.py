@@ -3,6 +3,8 @@ import math
 import pytest
 from sim_helpers import make_world
 
+from tb_common import burger
+from tb_stage_sim.config import SimConfig
 from tb_stage_sim.kinematics import check_command, integrate_arc, wrap_angle
 from tb_stage_sim.simulator import Pose2D, Simulator
 
@@ -71,3 +73,28 @@ def test_check_command():
     assert (nan.linear, nan.angular) == (0.0, 0.0) and "non-finite" in nan.problem
     big = check_command(1.0, -9.0, 0.22, 2.84)
     assert (big.linear, big.angular) == (0.22, -2.84) and "clamped" in big.problem
+
+
+def test_wheel_limits_clamp_each_wheel_as_the_firmware():
+    # The paper's hard turn: wheels 0.15 -/+ 1.5 * 0.08 = 0.03 and 0.27 m/s; the outer one is held at 0.2097.
+    hard = check_command(0.15, 1.5, 0.22, 2.84, burger.MAX_WHEEL)
+    assert hard.wheel_limited and hard.problem == ""  # what the robot does, not a bad command
+    assert hard.linear == pytest.approx((0.03 + burger.MAX_WHEEL) / 2)
+    assert hard.angular == pytest.approx((burger.MAX_WHEEL - 0.03) / 0.16)
+    assert hard.angular / 1.5 == pytest.approx(0.749, abs=1e-3)  # a quarter slower turn, on a different arc
+    gentle = check_command(0.15, 0.7, 0.22, 2.84, burger.MAX_WHEEL)  # wheels 0.094 and 0.206: within
+    assert not gentle.wheel_limited and (gentle.linear, gentle.angular) == (0.15, 0.7)
+    assert check_command(0.15, 0.75, 0.22, 2.84, burger.MAX_WHEEL).angular == pytest.approx(0.748, abs=1e-3)
+    spin = check_command(0.0, -2.84, 0.22, 2.84, burger.MAX_WHEEL)  # in place: still in place, slower
+    assert spin.linear == pytest.approx(0.0, abs=1e-15) and spin.angular == pytest.approx(-burger.MAX_WHEEL / 0.08)
+    assert not check_command(0.15, 1.5, 0.22, 2.84).wheel_limited  # 0: no limit (Gazebo)
+
+
+def test_simulator_with_wheel_limits_drives_the_slower_arc():
+    world = make_world()
+    limited = Simulator(world, SimConfig(max_wheel_speed=burger.MAX_WHEEL))
+    result = limited.step(0.15, 1.5)
+    assert result.driven is not None and result.command_problem == ""
+    ex, ey, eth = closed_form_arc(*result.driven, 0.2)
+    assert (limited.pose.x, limited.pose.y, limited.pose.yaw) == pytest.approx((ex, ey, eth), abs=1e-12)
+    assert Simulator(world).step(0.15, 1.5).driven is None

@@ -60,7 +60,7 @@ def test_shipped_world_loads(path):
 
 def test_sim_launch_sets_only_known_parameters():
     node = ET.parse(PKG / "launch" / "sim.launch").getroot().find("node")
-    names = {el.get("name") or el.get("ns") for el in node if el.tag in ("param", "rosparam")}
+    names = {el.get("name") or el.get("param") or el.get("ns") for el in node if el.tag in ("param", "rosparam")}
     assert {n.split("/")[0] for n in names} <= set(SimNodeConfig.__dataclass_fields__)
 
 

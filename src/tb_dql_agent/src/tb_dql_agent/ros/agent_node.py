@@ -12,9 +12,11 @@ from dataclasses import asdict
 from pathlib import Path
 
 import rospy
+from sensor_msgs.msg import BatteryState
 from std_msgs.msg import Float32MultiArray
 
 from tb_common.config import ConfigError
+from tb_dql_agent.battery import BatteryGuard
 from tb_dql_agent.checkpoint import CheckpointError, load_checkpoint
 from tb_dql_agent.config import TrainConfig
 from tb_dql_agent.goals import MapGoalSampler, PointGoalSampler, parse_points, world_goal_sampler
@@ -115,7 +117,48 @@ class MetricsPublisher:
         )
 
 
-def run(node: AgentNodeConfig, config: TrainConfig, trainer: Trainer, out: Path) -> None:
+class Battery:
+    """The robot's battery as the training loop needs it: a low one asks the trainer to pause (the episode in play
+    is dropped, as on a stop), a charged one lets it go on. One line each way."""
+
+    def __init__(self, node: AgentNodeConfig, trainer: Trainer) -> None:
+        self.guard = BatteryGuard(node.battery_low, node.battery_resume)
+        self.trainer, self.topic = trainer, rospy.resolve_name(node.battery_topic) if node.battery_topic else ""
+        self.charged = threading.Event()
+        self.charged.set()
+        self.sub = rospy.Subscriber(node.battery_topic, BatteryState, self.on_battery) if node.battery_topic else None
+
+    def on_battery(self, msg: BatteryState) -> None:
+        try:
+            change = self.guard.update(msg.voltage, time.monotonic())
+        except ValueError as exc:
+            rospy.logwarn_throttle(30.0, f"dql_agent: {self.topic}: {exc}; reading ignored")
+            return
+        if change == "pause":
+            self.charged.clear()
+            self.trainer.pause_requested = True
+            rospy.logwarn(
+                f"dql_agent: battery {self.guard.voltage:.2f} V < {self.guard.low} V ({self.topic}): dropping the "
+                f"episode in play, checkpointing and pausing until {self.guard.resume} V (charge or swap it)"
+            )
+        elif change == "resume":
+            rospy.loginfo(f"dql_agent: battery {self.guard.voltage:.2f} V: training resumes")
+            self.charged.set()
+
+    def wait_if_paused(self, env: RosEnv) -> bool:
+        """After a pause: stop the robot and wait for a charged battery. False: nothing was paused, or a stop
+        or shutdown came first."""
+        if not self.trainer.pause_requested or self.trainer.stop_requested:
+            return False
+        env.publish_cmd(0.0, 0.0)
+        while not self.charged.wait(0.2):
+            if self.trainer.stop_requested or rospy.is_shutdown():
+                return False
+        self.trainer.pause_requested = False
+        return True
+
+
+def run(node: AgentNodeConfig, config: TrainConfig, trainer: Trainer, out: Path, battery: Battery, env: RosEnv) -> None:
     publish = MetricsPublisher(node.robotis_topics)
     trainer.on_step = StepPublisher(node.robotis_topics)
     if node.evaluate:
@@ -123,13 +166,19 @@ def run(node: AgentNodeConfig, config: TrainConfig, trainer: Trainer, out: Path)
         out.mkdir(parents=True, exist_ok=True)
         while trainer.episode < config.run.episodes and not trainer.stop_requested:
             m = trainer.run_episode(epsilon=0.0)
-            if m is None:
+            if m is None and not battery.wait_if_paused(env):
                 break
-            publish(m)
+            if m is not None:
+                publish(m)
         write_metrics_csv(trainer.metrics, out / "eval.csv")
     else:
         init = Path(node.init_from) if node.init_from else None
-        train(trainer, out, resume=node.resume, on_episode=publish, init_from=init)
+        resume = node.resume
+        while True:
+            train(trainer, out, resume=resume, on_episode=publish, init_from=init)
+            if not battery.wait_if_paused(env):
+                break
+            resume, init = False, None  # the trainer holds the run as it was: go on from there
 
 
 def record_resets(env: RosEnv, out: Path) -> None:
@@ -158,6 +207,7 @@ def main() -> int:
         sampler = goal_sampler(node, config)
         trainer = Trainer(config, env, sampler, learn=not node.evaluate)
         trainer.on_interrupt = rospy.logwarn
+        battery = Battery(node, trainer)
         out = Path(node.out)
         env.wait_ready(node.ready_timeout)
         if isinstance(sampler, MapGoals):
@@ -173,7 +223,7 @@ def main() -> int:
     signal.signal(signal.SIGINT, request_stop)
     signal.signal(signal.SIGTERM, request_stop)
     try:
-        run(node, config, trainer, out)
+        run(node, config, trainer, out, battery, env)
     except (CheckpointError, RuntimeError, OSError) as exc:
         rospy.logfatal(f"dql_agent: {exc}")
         return 2

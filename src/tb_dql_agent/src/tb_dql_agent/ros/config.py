@@ -61,6 +61,11 @@ class AgentNodeConfig:
     # also ROBOTIS's topics for their result_graph / action_graph: /get_action [action, score, reward] per step and
     # /result [score, mean max-Q] per episode (std_msgs/Float32MultiArray)
     robotis_topics: bool = False
+    # sensor_msgs/BatteryState from the robot (turtlebot3_core); empty: none. Below battery_low volts (a 2 s mean)
+    # the episode in play is dropped, a checkpoint written and training paused until battery_resume volts.
+    battery_topic: str = "battery_state"
+    battery_low: float = field(default=11.2, metadata=constraint(positive, "> 0 (V)"))
+    battery_resume: float = field(default=11.6, metadata=constraint(positive, "> 0 (V)"))
 
     @property
     def goals_frame(self) -> str:
@@ -80,6 +85,11 @@ class AgentNodeConfig:
 def node_config(params: dict[str, Any] | None, source: str = "~") -> AgentNodeConfig:
     """The config from the node's private parameters (rospy.get_param("~")); fields are named as `~name`."""
     config = from_dict(AgentNodeConfig, params or {}, source=source, prefix="~")
+    if not config.battery_low < config.battery_resume:
+        raise ConfigError(
+            f"{source}: '~battery_low' ({config.battery_low} V) must be below '~battery_resume' "
+            f"({config.battery_resume} V)"
+        )
     if not config.out:
         raise ConfigError(f"{source}: field '~out' is not set: the directory for metrics.csv and checkpoint.pt")
     return config

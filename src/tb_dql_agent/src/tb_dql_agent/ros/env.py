@@ -87,10 +87,20 @@ class RosEnv:
             return StepResult(ranges, pose, collided)
         state = self.streams.decision(stamp)
         # The arbiter holds the robot while a sensor or SLAM is missing: wait (asking again, which in lockstep is
-        # what steps the simulator) instead of playing the episode on with a robot that does not move.
+        # what steps the simulator) instead of playing the episode on with a robot that does not move. A person's
+        # hold (e-stop, teleop) lasts as long as they want: no time limit, and the step is theirs, not the DQN's.
         give_up = time.monotonic() + self.stop_timeout
-        while state is not None and state.controller == ArbiterState.STOP and not collided:
-            rospy.logwarn_throttle(5.0, f"the arbiter holds the robot ({state.reason}); waiting")
+        held = False
+        waiting = (ArbiterState.STOP, ArbiterState.HELD)
+        while state is not None and state.controller in waiting and not collided:
+            if state.controller == ArbiterState.HELD:
+                held = True
+                give_up = time.monotonic() + self.stop_timeout
+                rospy.logwarn_throttle(5.0, f"{state.reason}: the episode is paused")
+            else:
+                rospy.logwarn_throttle(5.0, f"the arbiter holds the robot ({state.reason}); waiting")
+            if rospy.is_shutdown():
+                raise EpisodeInterruptedError("shut down while the robot was held")
             if time.monotonic() > give_up:
                 raise EpisodeInterruptedError(f"the arbiter held the robot for {self.stop_timeout} s: {state.reason}")
             threading.Event().wait(0.1)
@@ -98,6 +108,8 @@ class RosEnv:
             self.publish_cmd(*command(action))
             ranges, pose, collided = self._observe(stamp)
             state = self.streams.decision(stamp)
+        if held:
+            return StepResult(ranges, pose, collided, held=True)
         if state is None:
             rospy.logwarn_throttle(10.0, f"no arbiter decision stamped {stamp.to_sec():.2f}; counting a DQN step")
             return StepResult(ranges, pose, collided)

@@ -13,7 +13,7 @@ from geometry_msgs.msg import PointStamped, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from rospy.numpy_msg import numpy_msg
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import BatteryState, LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
@@ -21,6 +21,7 @@ from tb_common.config import ConfigError, from_dict
 from tb_common.se2 import quaternion_from_yaw
 from tb_msgs.msg import Collision
 from tb_msgs.srv import SetGoal, SetGoalResponse, Teleport, TeleportResponse
+from tb_stage_sim.battery import voltage_at
 from tb_stage_sim.config import SimNodeConfig
 from tb_stage_sim.errors import WorldError
 from tb_stage_sim.simulator import Pose2D, Simulator
@@ -55,6 +56,7 @@ class StageSimNode:
         # Sim time starts one period after zero: ROS reads time 0 as "no time yet".
         self.sim = Simulator(world, config, seed=seed, start_time_ns=round(config.control_period * 1e9))
         self.lock = threading.Lock()
+        self.wheel_limit_seen = False
         self.cmd = (0.0, 0.0)
         self.cmd_time_ns = self.sim.time_ns
 
@@ -73,6 +75,8 @@ class StageSimNode:
             rospy.Service("~reset", Empty, self.on_reset)
             rospy.Service("~teleport", Teleport, self.on_teleport)
             rospy.Service("~set_goal", SetGoal, self.on_set_goal)
+        self.battery = node_config.battery
+        self.battery_pub = rospy.Publisher("battery_state", BatteryState, queue_size=5) if self.battery else None
         self.scan_msg = self._scan_template()
         if node_config.static_tf:
             self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
@@ -105,6 +109,13 @@ class StageSimNode:
         result = self.sim.step(v, w)
         if result.command_problem:
             rospy.logwarn_throttle(2.0, f"stage_sim: /cmd_vel: {result.command_problem}")
+        if result.driven is not None and not self.wheel_limit_seen:
+            self.wheel_limit_seen = True  # what the robot does, not a mistake: said once
+            cfg = self.sim.config
+            rospy.loginfo(
+                f"stage_sim: wheel limits on (each wheel <= {cfg.max_wheel_speed:.4f} m/s, as the OpenCR firmware): "
+                f"({v:.3f}, {w:.3f}) drives as ({result.driven[0]:.3f}, {result.driven[1]:.3f})"
+            )
         if self.collision_pub is None:
             self.publish_observation()
             return
@@ -215,6 +226,16 @@ class StageSimNode:
             msg.pose.pose.orientation = yaw_quaternion(pose.yaw)
             msg.twist.twist.linear.x, msg.twist.twist.angular.z = v, w
             pub.publish(msg)
+
+        if self.battery_pub is not None:
+            battery = BatteryState()
+            battery.header.stamp = now
+            battery.voltage = voltage_at(self.battery, self.sim.time_ns * 1e-9)
+            battery.present = True
+            battery.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_LIPO
+            battery.design_capacity = 1.8  # Ah: the Burger's 11.1 V LiPo
+            battery.percentage = battery.current = battery.charge = battery.capacity = math.nan
+            self.battery_pub.publish(battery)
 
         self.scan_msg.header.stamp = now
         self.scan_msg.ranges = self.sim.scan()
