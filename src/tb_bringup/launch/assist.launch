@@ -19,6 +19,9 @@
   <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
   <arg name="view_period" default="2.0"/>
   <arg name="bag" default="$(arg out)/run.bag" doc="where record:=true writes the bag"/>
+  <arg name="bag_lz4" default="false" doc="record: LZ4-compressed chunks"/>
+  <arg name="bag_split_size" default="0" doc="record: MB per file (BAG_0.bag, ...; read back as BAG); 0: one file"/>
+  <arg name="bag_split_duration" default="" doc="record: time per file (e.g. 10m) instead of bag_split_size"/>
 
   <arg name="map_source" default="world"
        doc="world: the world's ground-truth raster; saved: map:= with localization; slam: live SLAM mapping"/>
@@ -72,5 +75,8 @@
   </include>
   <include if="$(arg record)" file="$(find tb_bringup)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
+    <arg name="lz4" value="$(arg bag_lz4)"/>
+    <arg name="split_size" value="$(arg bag_split_size)"/>
+    <arg name="split_duration" value="$(arg bag_split_duration)"/>
   </include>
 </launch>

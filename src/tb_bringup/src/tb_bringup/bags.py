@@ -3,18 +3,22 @@
 Per-episode metrics live on `/dql/episode_metrics` (tb_msgs/EpisodeMetrics). A bag is decoded with the message
 definitions it carries, so bags recorded with another version of the message still load: the fields the tables need
 are checked by name. A bag without its index (a recording that was killed, a file cut short) is read record by
-record up to where it ends, with a warning.
+record up to where it ends, with a warning. A bag recorded with `--split` (BAG_0.bag, BAG_1.bag, ...) reads as one
+under its own name. Messages are read one at a time (a bag of hours is never loaded whole).
 """
 
 from __future__ import annotations
 
 import bz2
+import mmap
+import re
 import struct
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import lz4.frame
 from rosbags.rosbag1 import Reader, ReaderError, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
@@ -36,11 +40,41 @@ class BagReport:
 
 
 # --- reading -----------------------------------------------------------------------------------------------------
+def bag_parts(path: str | Path) -> list[Path]:
+    """The files a bag is: itself, or what `rosbag record -O BAG --split` wrote (BAG_0.bag, BAG_1.bag, ..., the last
+    maybe still .active), in order."""
+    path = Path(path)
+    if path.exists():
+        return [path]
+    pattern = re.compile(re.escape(path.stem) + r"_(\d+)\.bag(\.active)?")
+    found = [(int(m[1]), p) for p in path.parent.glob(f"{path.stem}_*.bag*") if (m := pattern.fullmatch(p.name))]
+    return [p for _, p in sorted(found)]
+
+
 def read_topic(path: str | Path, topic: str, report: BagReport | None = None) -> Iterator[tuple[int, str, Any]]:
-    """(time ns, message type, decoded message) of every message on `topic`. The message's class is built from the
-    bag's own definition, so its fields are known only at run time."""
+    """(time ns, message type, decoded message) of every message on `topic`, part after part of a split bag. The
+    message's class is built from the bag's own definition, so its fields are known only at run time."""
     path = Path(path)
     report = report if report is not None else BagReport(str(path))
+    parts = bag_parts(path)
+    if not parts:
+        raise BagError(f"{path}: no such bag")
+    if len(parts) == 1:
+        yield from _read_part(parts[0], topic, report)
+        return
+    missing = 0
+    for part in parts:
+        try:
+            yield from _read_part(part, topic, report)
+        except BagError as exc:
+            if "no topic" not in str(exc):
+                raise
+            missing += 1  # a part recorded between two messages of a rare topic
+    if missing == len(parts):
+        raise BagError(f"{path}: no topic {topic} in any of its {len(parts)} parts")
+
+
+def _read_part(path: Path, topic: str, report: BagReport) -> Iterator[tuple[int, str, Any]]:
     if not path.is_file():
         raise BagError(f"{path}: no such bag")
     typestore = get_typestore(Stores.ROS1_NOETIC)
@@ -73,9 +107,17 @@ def _register(typestore, msgtype: str, msgdef: str, path: Path) -> None:
 
 
 def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tuple[int, str, Any]]:
-    """Read a ROS 1 (v2.0) bag record by record, without its index, until the file ends or is cut."""
-    data = path.read_bytes()
-    if not data.startswith(b"#ROSBAG V2.0\n"):
+    """Read a ROS 1 (v2.0) bag record by record, without its index, until the file ends or is cut. The file is
+    mapped, not read: only the records being decoded are in memory."""
+    with path.open("rb") as f:
+        if path.stat().st_size == 0:
+            raise BagError(f"{path}: not a ROS 1 bag (no '#ROSBAG V2.0' magic)")
+        with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as data:
+            yield from _scan_records(path, data, topic, typestore, report)
+
+
+def _scan_records(path: Path, data: Any, topic: str, typestore, report: BagReport) -> Iterator[tuple[int, str, Any]]:
+    if not data[:13] == b"#ROSBAG V2.0\n":
         raise BagError(f"{path}: not a ROS 1 bag (no '#ROSBAG V2.0' magic)")
     connections: dict[int, tuple[str, str]] = {}
     wanted: set[int] = set()
@@ -119,6 +161,8 @@ def _scan(path: Path, topic: str, typestore, report: BagReport) -> Iterator[tupl
                 compression = header.get("compression", b"none").decode()
                 if compression == "bz2" and complete:
                     payload = bz2.decompress(payload)
+                elif compression == "lz4" and complete:
+                    payload = lz4.frame.decompress(payload)
                 elif compression != "none":
                     report.warnings.append(f"{path}: a {compression} chunk cannot be read without the index; skipped")
                     continue
@@ -191,8 +235,11 @@ def tb_typestore():
     return typestore
 
 
-def write_episodes(path: str | Path, rows: list[dict], stamps_ns: list[int] | None = None) -> Path:
-    """A bag with one tb_msgs/EpisodeMetrics per row on /dql/episode_metrics, as the ROS node publishes them."""
+def write_episodes(
+    path: str | Path, rows: list[dict], stamps_ns: list[int] | None = None, lz4: bool = False, chunk: int = 0
+) -> Path:
+    """A bag with one tb_msgs/EpisodeMetrics per row on /dql/episode_metrics, as the ROS node publishes them
+    (with `lz4`, compressed as `rosbag record --lz4`; `chunk`: chunk size threshold in bytes, 0: rosbags')."""
     path = Path(path)
     if path.exists():
         path.unlink()  # rosbags refuses to overwrite
@@ -201,7 +248,12 @@ def write_episodes(path: str | Path, rows: list[dict], stamps_ns: list[int] | No
     header_cls = typestore.types["std_msgs/msg/Header"]
     time_cls = typestore.types["builtin_interfaces/msg/Time"]
     names = [f for f in cls.__dataclass_fields__ if f != "header" and not f.startswith("__")]
-    with Writer(path) as writer:
+    writer = Writer(path)
+    if lz4:
+        writer.set_compression(Writer.CompressionFormat.LZ4)
+    if chunk:
+        writer.chunk_threshold = chunk
+    with writer:
         connection = writer.add_connection(METRICS_TOPIC, METRICS_TYPE, typestore=typestore)
         for k, row in enumerate(rows):
             t = stamps_ns[k] if stamps_ns else (k + 1) * 10**9

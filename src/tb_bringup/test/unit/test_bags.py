@@ -38,6 +38,29 @@ def test_a_truncated_bag_gives_a_warning_and_the_episodes_before_the_cut(tmp_pat
     assert 0 < len(got) < len(rows) and got == rows[: len(got)]
 
 
+def test_a_cut_lz4_bag_gives_the_episodes_of_its_whole_chunks(tmp_path):
+    rows = _rows(40)
+    bag = write_episodes(tmp_path / "run.bag", rows, lz4=True, chunk=1024)
+    assert read_episodes(bag, FIELDS)[0] == rows
+    data = bag.read_bytes()
+    cut = tmp_path / "cut.bag"
+    cut.write_bytes(data[: int(len(data) * 0.6)])
+    got, report = read_episodes(cut, FIELDS)
+    assert report.warnings and 0 < len(got) < len(rows) and got == rows[: len(got)]
+
+
+def test_a_split_bag_reads_as_one_under_its_name(tmp_path):
+    rows = _rows(12)
+    for i, part in enumerate((rows[:5], rows[5:9], rows[9:])):
+        write_episodes(tmp_path / f"run_{i}.bag", part, stamps_ns=[(r["episode"]) * 10**9 for r in part])
+    write_episodes(tmp_path / "run_10.bag", [], stamps_ns=[])  # no episode ended while it was recorded
+    (tmp_path / "other_0.bag").write_bytes(b"")  # another recording beside it
+    got, report = read_episodes(tmp_path / "run.bag", FIELDS)
+    assert got == rows and report.messages == 12
+    with pytest.raises(BagError, match="no such bag"):
+        read_episodes(tmp_path / "none.bag", FIELDS)
+
+
 def test_a_bag_without_the_topic_names_what_it_has(tmp_path):
     store = get_typestore(Stores.ROS1_NOETIC)
     path = tmp_path / "other.bag"
