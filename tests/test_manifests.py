@@ -26,6 +26,7 @@ ROSDEP_KEYS = {
     "tqdm": "python3-tqdm",
     "cv2": "python3-opencv",
     "rosbags": "python3-rosbags-pip",
+    "lz4": "python3-lz4",
     "rospkg": "python3-rospkg",
     "hypothesis": "python3-hypothesis",
     "pytest": "python3-pytest",

@@ -28,8 +28,10 @@
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-lz4</exec_depend>
   <exec_depend>python3-torch</exec_depend>
   <exec_depend>python3-pil</exec_depend>
+  <test_depend>diagnostic_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rosbash</test_depend>

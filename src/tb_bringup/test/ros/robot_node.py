@@ -15,6 +15,7 @@ import rospy
 import rostest
 import tf2_ros
 from agent_wait import wait_for_episodes
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
@@ -81,6 +82,8 @@ class TestRobotLaunch(unittest.TestCase):
         rospy.Subscriber("/dql/step", AgentStep, lambda m: steps.append((time.monotonic(), m)), queue_size=100)
         logs: list[Log] = []
         rospy.Subscriber("/rosout", Log, logs.append, queue_size=500)
+        diagnostics: list[DiagnosticStatus] = []
+        rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: diagnostics.extend(m.status))
         person = Person(truth, steps, logs)
 
         master = rosgraph.Master("/test_robot_launch")
@@ -132,6 +135,8 @@ class TestRobotLaunch(unittest.TestCase):
         p = at.pose.pose.position
         self.assertLess(math.hypot(p.x, p.y), 0.35, f"episode 2 started at {(p.x, p.y)}, not at home")
         self.check_what_a_robot_adds(person, metrics, states, steps, logs)
+        held = [d for d in diagnostics if d.name == "dwa_arbiter: control" and d.level == DiagnosticStatus.WARN]
+        self.assertTrue(any("e-stop" in d.message for d in held), {d.message for d in diagnostics})
         threading.Event().wait(0.1)
 
     def check_what_a_robot_adds(self, person, metrics, states, steps, logs) -> None:

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Without a map the DWA plans on the scan alone; a scan or odometry older than 0.5 s (sim time) stops the robot; a
-late scan is dropped; after the clock goes back (a restarted simulator) the arbiter starts over on the new time."""
+late scan is dropped; after the clock goes back (a restarted simulator) the arbiter starts over on the new time. Each
+state goes on /diagnostics too: OK while a controller drives, ERROR with the reason while it stops the robot."""
 
 import math
 import threading
@@ -8,6 +9,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock, Log
@@ -43,6 +45,21 @@ class TestArbiterSensors(unittest.TestCase):
                     cond.notify_all()
 
         rospy.Subscriber("/rosout", Log, on_log, queue_size=100)
+        diagnostics: list[DiagnosticStatus] = []
+
+        def on_diagnostics(m: DiagnosticArray) -> None:
+            with cond:
+                diagnostics.extend(st for st in m.status if st.name == "dwa_arbiter: control")
+                cond.notify_all()
+
+        rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
+
+        def expect_diagnostic(level: int, text: str) -> None:
+            with cond:
+                ok = cond.wait_for(lambda: any(d.level == level and text in d.message for d in diagnostics), 5.0)
+            self.assertTrue(
+                ok, f"no /diagnostics level {level} with {text!r}: {[(d.level, d.message) for d in diagnostics]}"
+            )
 
         def expect_log(text: str) -> None:
             with cond:
@@ -87,11 +104,13 @@ class TestArbiterSensors(unittest.TestCase):
         s = send()
         self.assertIn(s.controller, (ArbiterState.DWA, ArbiterState.RECOVERY), s.reason)
         self.assertLess(s.cmd.linear.x, 0.15)  # not straight on into the wall
+        expect_diagnostic(DiagnosticStatus.OK, "dwa" if s.controller == ArbiterState.DWA else "recovery")
         at(11.0)  # a second later, nothing new
         s = send()
         self.assertEqual(s.controller, ArbiterState.STOP)
         self.assertIn("/scan", s.reason)
         self.assertEqual((s.cmd.linear.x, s.cmd.angular.z), (0.0, 0.0))
+        expect_diagnostic(DiagnosticStatus.ERROR, s.reason)
 
         scan.header.stamp = odom.header.stamp = rospy.Time.from_sec(9.5)  # late: older than the last scan
         scan_pub.publish(scan)
