@@ -285,33 +285,15 @@ class Arbiter {
     diagnose(d);
   }
 
-  // The arbiter's state for rqt_robot_monitor and bags: OK while the DQN or the DWA drive, WARN while a person holds
-  // the robot, ERROR while it is stopped (the reason says why). On each change, and once a second (wall) otherwise.
+  // /diagnostics on each change of level or message, and once a second (wall) otherwise.
   void diagnose(const tb::Decision& d) {
-    using S = diagnostic_msgs::DiagnosticStatus;
-    const bool stop = d.controller == tb::Controller::kStop, held = d.controller == tb::Controller::kHeld;
-    const std::uint8_t level = stop ? S::ERROR : held ? S::WARN : S::OK;
-    const std::string message = stop || held ? d.reason : tb::controllerName(d.controller);
-    const ros::WallTime wall = ros::WallTime::now();
-    if (level == diag_level_ && message == diag_message_ && (wall - diag_wall_).toSec() < 1.0) return;
-    diag_level_ = level, diag_message_ = message, diag_wall_ = wall;
     diagnostic_msgs::DiagnosticArray array;
+    array.status.push_back(tb::diagnosticStatus(d, core_));
+    const auto& st = array.status.back();
+    const ros::WallTime wall = ros::WallTime::now();
+    if (st.level == diag_level_ && st.message == diag_message_ && (wall - diag_wall_).toSec() < 1.0) return;
+    diag_level_ = st.level, diag_message_ = st.message, diag_wall_ = wall;
     array.header.stamp = ros::Time::now();
-    S status;
-    status.level = level;
-    status.name = "dwa_arbiter: control";
-    status.message = message;
-    auto value = [&](const std::string& key, const std::string& v) {
-      diagnostic_msgs::KeyValue kv;
-      kv.key = key, kv.value = v;
-      status.values.push_back(kv);
-    };
-    value("controller", tb::controllerName(d.controller));
-    value("closest_obstacle", std::to_string(d.closest));
-    value("takeovers", std::to_string(core_.takeover().takeovers()));
-    value("dwa_steps", std::to_string(core_.dwaSteps()));
-    value("dqn_steps", std::to_string(core_.dqnSteps()));
-    array.status.push_back(status);
     diagnostics_pub_.publish(array);
   }
 

@@ -95,6 +95,26 @@ static_assert(static_cast<int>(Controller::kDqn) == tb_msgs::ArbiterState::DQN &
 
 std::uint8_t controllerConstant(Controller c) { return static_cast<std::uint8_t>(c); }
 
+diagnostic_msgs::DiagnosticStatus diagnosticStatus(const Decision& d, const Arbitration& core) {
+  using S = diagnostic_msgs::DiagnosticStatus;
+  const bool stop = d.controller == Controller::kStop, held = d.controller == Controller::kHeld;
+  S status;
+  status.level = stop ? S::ERROR : held ? S::WARN : S::OK;
+  status.name = "dwa_arbiter: control";
+  status.message = stop || held ? d.reason : controllerName(d.controller);
+  auto value = [&](const std::string& key, const std::string& v) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = key, kv.value = v;
+    status.values.push_back(kv);
+  };
+  value("controller", controllerName(d.controller));
+  value("closest_obstacle", std::to_string(d.closest));
+  value("takeovers", std::to_string(core.takeover().takeovers()));
+  value("dwa_steps", std::to_string(core.dwaSteps()));
+  value("dqn_steps", std::to_string(core.dqnSteps()));
+  return status;
+}
+
 std::string outcomeConstant(DriveHomeOutcome o) {
   using R = tb_msgs::DriveHomeResult;
   switch (o) {

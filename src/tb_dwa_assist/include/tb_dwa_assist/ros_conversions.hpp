@@ -2,6 +2,7 @@
 // built into the node, never into tb_dwa_core.
 #pragma once
 
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/Twist.h>
@@ -40,6 +41,10 @@ std::uint8_t controllerConstant(Controller controller);
 std::string outcomeConstant(DriveHomeOutcome outcome);
 
 // Every scored arc with its terms, planned from `pose` toward `target` over `horizon` s (header left to the caller).
+// The decision as the arbiter's /diagnostics status (rqt_robot_monitor): OK while the DQN or the DWA drive, WARN
+// while a person holds the robot, ERROR while it is stopped, the reason as the message for those two.
+diagnostic_msgs::DiagnosticStatus diagnosticStatus(const Decision& decision, const Arbitration& core);
+
 tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& result,
                                          double horizon);
 
