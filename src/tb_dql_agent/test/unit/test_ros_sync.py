@@ -161,6 +161,23 @@ def test_the_arbiters_decision_is_found_by_the_stamp_of_the_scan_the_command_ans
     assert s.decision(stamp(1.4)) is None
 
 
+def test_on_a_robot_the_answer_is_the_first_decision_since_the_command_even_on_a_newer_scan():
+    s = streams(arbiter=True)
+    s.decision_timeout = 0.05
+    s.on_decision(decision(1.2, "dqn"))  # the previous command's, answered on the scan the agent now has
+    sent = s.decisions_received
+    assert s.decision(stamp(1.2), sent) is None  # not that one: it came before the command went out
+    s.on_decision(decision(1.4, "held"))  # the arbiter had a newer scan when the command came
+    assert s.decision(stamp(1.2), sent).controller == ArbiterState.HELD
+    sent = s.decisions_received
+    s.on_decision(decision(1.2, "dwa"))  # or an older one: its connection was behind the agent's
+    assert s.decision(stamp(1.4), sent).controller == ArbiterState.DWA
+    sent = s.decisions_received
+    s.on_decision(decision(1.6, "dwa"))
+    s.on_decision(decision(1.4, "dqn"))  # late, and keyed with the agent's scan: the exact one wins
+    assert s.decision(stamp(1.4), sent).controller == ArbiterState.DQN
+
+
 def test_only_recent_contacts_and_decisions_are_kept():
     s = streams(contacts=True, arbiter=True)
     for k in range(150):

@@ -81,11 +81,12 @@ class RosEnv:
 
     def step(self, action: int) -> StepResult:
         stamp = self.streams.last_stamp
+        sent = self.streams.decisions_received
         self.publish_cmd(*command(action))
         ranges, pose, collided = self._observe(stamp)
         if not self.streams.use_arbiter:
             return StepResult(ranges, pose, collided)
-        state = self.streams.decision(stamp)
+        state = self.streams.decision(stamp, sent)
         # The arbiter holds the robot while a sensor or SLAM is missing: wait (asking again, which in lockstep is
         # what steps the simulator) instead of playing the episode on with a robot that does not move. A person's
         # hold (e-stop, teleop) lasts as long as they want: no time limit, and the step is theirs, not the DQN's.
@@ -105,9 +106,10 @@ class RosEnv:
                 raise EpisodeInterruptedError(f"the arbiter held the robot for {self.stop_timeout} s: {state.reason}")
             threading.Event().wait(0.1)
             stamp = self.streams.last_stamp
+            sent = self.streams.decisions_received
             self.publish_cmd(*command(action))
             ranges, pose, collided = self._observe(stamp)
-            state = self.streams.decision(stamp)
+            state = self.streams.decision(stamp, sent)
         if held:
             return StepResult(ranges, pose, collided, held=True)
         if state is None:

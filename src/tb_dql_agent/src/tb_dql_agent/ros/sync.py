@@ -46,6 +46,8 @@ class StreamSync:
         self.odom: list[Odometry] = []
         self.contacts: dict[int, bool] = {}
         self.decisions: dict[int, ArbiterState] = {}
+        self.decisions_received = 0  # how many came so far, and the latest in the order they came:
+        self.arrivals: list[tuple[int, int, ArbiterState]] = []  # (number, stamp ns, decision)
         self.time_jumped = False
         self.last_stamp = rospy.Time(0)  # the scan of the last observation handed out
 
@@ -89,6 +91,11 @@ class StreamSync:
     def on_decision(self, msg: ArbiterState) -> None:
         with self.cond:
             _keep(self.decisions, msg.header.stamp.to_nsec(), msg)
+            self.decisions_received += 1
+            self.arrivals = [
+                *self.arrivals[-(STAMPED_KEPT - 1) :],
+                (self.decisions_received, msg.header.stamp.to_nsec(), msg),
+            ]
             self.cond.notify_all()
 
     # --- what the control loop waits for -------------------------------------------------------------------------
@@ -134,13 +141,24 @@ class StreamSync:
         ranges = self.resample(np.asarray(scan.ranges, dtype=np.float32), scan.angle_min, scan.angle_increment)
         return Observation(ranges, odom, collided, t, ok)
 
-    def decision(self, stamp: rospy.Time) -> ArbiterState | None:
+    def decision(self, stamp: rospy.Time, after: int | None = None) -> ArbiterState | None:
         """The arbiter's decision on the command sent after the scan stamped `stamp` (it stamps its decision with
-        the time of the scan the command answered); None if none came within decision_timeout."""
+        the time of the scan the command answered); None if none came within decision_timeout. With `after` (what
+        decisions_received was when the command went out) only one that came since counts: on a robot the arbiter
+        answers with its own latest scan, which may be newer or older than the agent's (separate connections), and
+        an older decision keyed `stamp` answered the command before. The one keyed `stamp` first, else the first."""
         key = stamp.to_nsec()
+
+        def answer() -> ArbiterState | None:
+            if after is None:
+                return self.decisions.get(key)
+            since = [(k, m) for n, k, m in self.arrivals if n > after]
+            exact = [m for k, m in since if k == key]
+            return exact[0] if exact else since[0][1] if since else None
+
         with self.cond:
-            self.cond.wait_for(lambda: key in self.decisions, self.decision_timeout)
-            return self.decisions.get(key)
+            self.cond.wait_for(lambda: answer() is not None, self.decision_timeout)
+            return answer()
 
     def latest_stamp(self) -> rospy.Time:
         with self.cond:
