@@ -32,6 +32,10 @@ class BagError(ValueError):
     """A bag the analysis cannot use; the message names the bag, the topic or field, expected and received."""
 
 
+class MissingTopicError(BagError):
+    """The bag has no message on the topic asked for (an optional layer of a view may be absent)."""
+
+
 @dataclass
 class BagReport:
     path: str
@@ -66,12 +70,10 @@ def read_topic(path: str | Path, topic: str, report: BagReport | None = None) ->
     for part in parts:
         try:
             yield from _read_part(part, topic, report)
-        except BagError as exc:
-            if "no topic" not in str(exc):
-                raise
+        except MissingTopicError:
             missing += 1  # a part recorded between two messages of a rare topic
     if missing == len(parts):
-        raise BagError(f"{path}: no topic {topic} in any of its {len(parts)} parts")
+        raise MissingTopicError(f"{path}: no topic {topic} in any of its {len(parts)} parts")
 
 
 def _read_part(path: Path, topic: str, report: BagReport) -> Iterator[tuple[int, str, Any]]:
@@ -89,7 +91,7 @@ def _read_part(path: Path, topic: str, report: BagReport) -> Iterator[tuple[int,
         connections = [c for c in reader.connections if c.topic == topic]
         if not connections:
             topics = sorted({c.topic for c in reader.connections})
-            raise BagError(f"{path}: no topic {topic}; the bag has {topics}")
+            raise MissingTopicError(f"{path}: no topic {topic}; the bag has {topics}")
         for c in connections:
             _register(typestore, c.msgtype, c.msgdef.data, path)
         for connection, timestamp, raw in reader.messages(connections=connections):
@@ -177,7 +179,7 @@ def _scan_records(path: Path, data: Any, topic: str, typestore, report: BagRepor
         # a damaged record: what came before it stands, nothing after it can be trusted
         report.warnings.append(f"{path}: a damaged record ({type(exc).__name__}: {exc}); stopped reading there")
     if not wanted:
-        raise BagError(f"{path}: no topic {topic} in the records that are there")
+        raise MissingTopicError(f"{path}: no topic {topic} in the records that are there")
 
 
 def _fields(buf: bytes) -> dict[str, bytes]:

@@ -17,7 +17,7 @@ from typing import TypeVar
 
 import numpy as np
 
-from tb_bringup.bags import METRICS_TOPIC, BagError, read_topic
+from tb_bringup.bags import METRICS_TOPIC, BagError, MissingTopicError, read_topic
 from tb_common.se2 import Pose, compose, yaw_from_quaternion
 from tb_stage_sim.errors import WorldError
 from tb_stage_sim.render import Occupancy, arc_points, render_scene
@@ -136,9 +136,7 @@ def _optional(bag, topic: str, convert, missing: list[str]) -> list:
     """(stamp, value) of an optional topic, sorted; a bag without it just lacks that layer."""
     try:
         items = [(_stamp(m), convert(m)) for _, _, m in read_topic(bag, topic)]
-    except BagError as exc:
-        if "no topic" not in str(exc):
-            raise
+    except MissingTopicError:
         missing.append(topic)
         return []
     return sorted(items, key=_first)
@@ -181,9 +179,8 @@ def _map_to_odom(bag: str | Path, map_frame: str, odom_frame: str) -> list[tuple
                         found.append(
                             (_stamp(t), (tr.translation.x, tr.translation.y, yaw_from_quaternion(tr.rotation)))
                         )
-        except BagError as exc:
-            if "no topic" not in str(exc):
-                raise
+        except MissingTopicError:
+            pass  # no tf of that kind recorded
     return sorted(found, key=_first)
 
 

@@ -415,12 +415,11 @@ def test_held_steps_are_neither_learned_nor_counted(make_trainer, tmp_path):
 def test_a_pause_drops_the_episode_in_play_and_train_resumes_where_it_was(make_trainer, tmp_path):
     trainer = make_trainer(run={"episodes": 3})
     original = trainer.env.step
-    calls = {"n": 0}
+    low = [True]  # once
 
-    def step(action):  # the battery runs low during episode 2
-        calls["n"] += 1
-        if trainer.episode == 1 and calls["n"] > 0 and not hasattr(trainer, "_paused_once"):
-            trainer._paused_once = True
+    def step(action):  # the battery runs low on episode 2's first step
+        if trainer.episode == 1 and low:
+            low.pop()
             trainer.pause_requested = True
         return original(action)
 

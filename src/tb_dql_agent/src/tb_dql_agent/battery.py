@@ -15,8 +15,8 @@ class BatteryGuard:
     low: float = 11.2  # V
     resume: float = 11.6  # V
     window: float = 2.0  # s
-    readings: deque = field(default_factory=deque)  # (t, volts)
-    paused: bool = False
+    readings: deque = field(default_factory=deque, init=False)  # (t, volts) within the window
+    paused: bool = field(default=False, init=False)
 
     def __post_init__(self) -> None:
         if not (0.0 < self.low < self.resume):

@@ -121,7 +121,7 @@ def test_a_step_the_dwa_drove_is_assisted_with_what_was_sent():
 def test_no_decision_counts_a_dqn_step():
     env, robot, _ = make(decide=lambda k: "dqn")
     env.reset()
-    env.streams.decisions.clear()
+    env.streams.decisions = []
     robot.decide = None  # the arbiter's state topic went quiet
     assert not env.step(FORWARD).assisted
 

@@ -120,7 +120,7 @@ def test_a_clock_that_went_back_interrupts_the_episode_and_forgets_the_old_clock
     assert s.on_scan(scan(0.2), stamp(0.2)) is Order.CLOCK_BACK  # the simulator restarted: its clock is at 0.2
     with pytest.raises(EpisodeInterruptedError, match="went back in time"):
         s.observation_after(stamp(100.2))
-    assert s.odom == [] and s.contacts == {} and s.decisions == {}
+    assert s.odom == [] and s.contacts == {} and s.decisions == []
     assert s.last_stamp == stamp(0.0)
     s.on_odom(odom(0.2))
     assert s.observation_after(s.last_stamp, after_step=False).stamp == stamp(0.2)  # the next episode starts
@@ -156,9 +156,9 @@ def test_the_arbiters_decision_is_found_by_the_stamp_of_the_scan_the_command_ans
     s = streams(arbiter=True)
     s.on_decision(decision(1.0, "dqn"))
     s.on_decision(decision(1.2, "dwa"))
-    assert s.decision(stamp(1.2)).controller == ArbiterState.DWA
+    assert s.decision(stamp(1.2), 0).controller == ArbiterState.DWA
     s.decision_timeout = 0.05
-    assert s.decision(stamp(1.4)) is None
+    assert s.decision(stamp(1.4), s.decisions_received) is None  # none since the command
 
 
 def test_on_a_robot_the_answer_is_the_first_decision_since_the_command_even_on_a_newer_scan():
@@ -185,6 +185,7 @@ def test_only_recent_contacts_and_decisions_are_kept():
         s.on_decision(decision(k * 0.2))
         s.on_odom(odom(k * 0.2))
     assert len(s.contacts) == 100 and len(s.decisions) == 100 and len(s.odom) == 21
+    assert s.decisions[0][0] == 51  # the 51st to arrive is the oldest kept
     assert min(s.contacts) == stamp(50 * 0.2).to_nsec()
 
 

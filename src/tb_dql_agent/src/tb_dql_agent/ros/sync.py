@@ -21,7 +21,7 @@ from tb_dql_agent.env import EpisodeInterruptedError
 from tb_msgs.msg import ArbiterState, Collision
 
 ODOM_KEPT = 21  # odometry runs faster than the scan on a robot: enough to cover one scan period
-STAMPED_KEPT = 100  # contacts and decisions by stamp, oldest dropped first
+STAMPED_KEPT = 100  # contacts by stamp, and decisions, oldest dropped first
 
 
 @dataclass(frozen=True)
@@ -45,9 +45,8 @@ class StreamSync:
         self.scan: LaserScan | None = None
         self.odom: list[Odometry] = []
         self.contacts: dict[int, bool] = {}
-        self.decisions: dict[int, ArbiterState] = {}
         self.decisions_received = 0  # how many came so far, and the latest in the order they came:
-        self.arrivals: list[tuple[int, int, ArbiterState]] = []  # (number, stamp ns, decision)
+        self.decisions: list[tuple[int, int, ArbiterState]] = []  # (number, stamp ns, decision)
         self.time_jumped = False
         self.last_stamp = rospy.Time(0)  # the scan of the last observation handed out
 
@@ -68,7 +67,7 @@ class StreamSync:
                 t = msg.header.stamp
                 self.odom = [o for o in self.odom if o.header.stamp <= t]
                 self.contacts = {k: v for k, v in self.contacts.items() if k <= t.to_nsec()}
-                self.decisions = {k: v for k, v in self.decisions.items() if k <= t.to_nsec()}
+                self.decisions = [d for d in self.decisions if d[1] <= t.to_nsec()]
             self.scan = msg
             self.cond.notify_all()
             return arrival
@@ -90,10 +89,9 @@ class StreamSync:
 
     def on_decision(self, msg: ArbiterState) -> None:
         with self.cond:
-            _keep(self.decisions, msg.header.stamp.to_nsec(), msg)
             self.decisions_received += 1
-            self.arrivals = [
-                *self.arrivals[-(STAMPED_KEPT - 1) :],
+            self.decisions = [
+                *self.decisions[-(STAMPED_KEPT - 1) :],
                 (self.decisions_received, msg.header.stamp.to_nsec(), msg),
             ]
             self.cond.notify_all()
@@ -141,18 +139,16 @@ class StreamSync:
         ranges = self.resample(np.asarray(scan.ranges, dtype=np.float32), scan.angle_min, scan.angle_increment)
         return Observation(ranges, odom, collided, t, ok)
 
-    def decision(self, stamp: rospy.Time, after: int | None = None) -> ArbiterState | None:
-        """The arbiter's decision on the command sent after the scan stamped `stamp` (it stamps its decision with
-        the time of the scan the command answered); None if none came within decision_timeout. With `after` (what
-        decisions_received was when the command went out) only one that came since counts: on a robot the arbiter
-        answers with its own latest scan, which may be newer or older than the agent's (separate connections), and
-        an older decision keyed `stamp` answered the command before. The one keyed `stamp` first, else the first."""
+    def decision(self, stamp: rospy.Time, after: int) -> ArbiterState | None:
+        """The arbiter's decision on the command sent after the scan stamped `stamp`, when decisions_received was
+        `after`; None if none came within decision_timeout. The arbiter answers each command once, stamped with the
+        scan it decided on: in lockstep the agent's, on a robot its own latest, which may be newer or older than the
+        agent's (separate connections), and an older decision with that stamp answered the command before. So: of
+        those that came since, the one stamped `stamp`, else the first."""
         key = stamp.to_nsec()
 
         def answer() -> ArbiterState | None:
-            if after is None:
-                return self.decisions.get(key)
-            since = [(k, m) for n, k, m in self.arrivals if n > after]
+            since = [(k, m) for n, k, m in self.decisions if n > after]
             exact = [m for k, m in since if k == key]
             return exact[0] if exact else since[0][1] if since else None
 
