@@ -1,6 +1,7 @@
 # DWA arbiter parameters. planner: the paper's Table 2 (ROS's stock DWA defaults); robot: what a TurtleBot3 Burger
 # can execute. Samples are drawn from the intersection, so no command exceeds the robot (docs/method.md).
 takeover_distance: 0.17    # m: the DWA drives when the closest scan return is this close (paper §3.4)
+takeover_lookahead: 0.0    # s: also when the DQN's command would bring the closest return that close this soon (0: paper)
 release_margin: 0.05       # m: it hands back once the closest return is beyond takeover_distance + this (0.22 m) ...
 release_scans: 2           # ... for this many scans in a row (one noisy minimum above it is not enough)
 max_assist_steps: 50       # after this many DWA steps (10 s) it hands back on the paper's rule alone (0: never)

@@ -15,6 +15,23 @@ double closestReturn(const ScanView& scan) {
   return best;
 }
 
+double closestAfter(const ScanView& scan, Velocity cmd, double seconds, double sensor_x) {
+  if (scan.ranges == nullptr) return 1e9;
+  // Where the LiDAR will be, in the frame of base_footprint now, at each sample of the unicycle arc.
+  std::vector<Point> sensors;
+  const int n = std::max(1, int(std::ceil(seconds / 0.05 - 1e-9)));
+  for (int k = 1; k <= n; ++k) {
+    const double t = seconds * k / n, th = cmd.w * t;
+    const double x = std::abs(cmd.w) > 1e-9 ? cmd.v / cmd.w * std::sin(th) : cmd.v * t;
+    const double y = std::abs(cmd.w) > 1e-9 ? cmd.v / cmd.w * (1.0 - std::cos(th)) : 0.0;
+    sensors.push_back({x + sensor_x * std::cos(th), y + sensor_x * std::sin(th)});
+  }
+  double best = scan.range_max;
+  for (const Point& q : scanPoints(scan, {}, sensor_x))
+    for (const Point& s : sensors) best = std::min(best, distance(q, s));
+  return best;
+}
+
 std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double sensor_x) {
   std::vector<Point> pts;
   const double sx = pose.x + sensor_x * std::cos(pose.yaw), sy = pose.y + sensor_x * std::sin(pose.yaw);

@@ -1,5 +1,6 @@
 #include "tb_dwa_assist/arbitration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tb_dwa_assist {
@@ -71,7 +72,12 @@ Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
     d.reason = in.stale ? *in.stale : "no robot pose";
     return d;
   }
-  const Takeover::Decision t = takeover_.update(d.closest);
+  // The rule sees the closest return now, or where the DQN's command is taking the robot (takeover_lookahead).
+  const double predicted = params_.takeover_lookahead > 0.0
+                               ? closestAfter(in.scan, dqn, params_.takeover_lookahead, params_.dwa.footprint.sensor_x)
+                               : d.closest;
+  const double judged = std::min(d.closest, predicted);
+  const Takeover::Decision t = takeover_.update(judged);
   if (!t.dwa) {
     d.controller = Controller::kDqn;
     d.cmd = dqn;
@@ -79,7 +85,8 @@ Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
     return d;
   }
   if (t.new_takeover) assist_.restartProgress();  // progress is judged from the takeover on
-  d.reason = takeover_.reason(d.closest, t);
+  d.reason = takeover_.reason(judged, t);
+  if (judged < d.closest) d.reason += " (the DQN's command would bring it there)";
   const Pose2D& p = *in.pose;
   const Point ahead{p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)};
   d.assist = assistCommand(in, goal_ ? *goal_ : ahead, goal_.has_value(), false);

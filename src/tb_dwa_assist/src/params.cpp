@@ -56,6 +56,7 @@ const std::map<std::string, Real>& reals() {
     non_negative("min_turn", [](ArbiterParams& p) -> double& { return p.dwa.min_turn; });
     // 0: the DWA never takes over (DQL alone; the arbiter still drives home)
     non_negative("takeover_distance", [](ArbiterParams& p) -> double& { return p.takeover_distance; });
+    non_negative("takeover_lookahead", [](ArbiterParams& p) -> double& { return p.takeover_lookahead; });
     non_negative("release_margin", [](ArbiterParams& p) -> double& { return p.hand_back.margin; });
     non_negative("inflation", [](ArbiterParams& p) -> double& { return p.inflation; });
     positive("lookahead", [](ArbiterParams& p) -> double& { return p.lookahead; });

@@ -127,3 +127,27 @@ TEST(Arbitration, ControllerNamesFollowTheMessagesConstants) {
   EXPECT_EQ(controllerOf(AssistMode::kRecovery), Controller::kRecovery);
   EXPECT_EQ(controllerOf(AssistMode::kRotate), Controller::kRotate);
 }
+
+TEST(Arbitration, ClosestAfterFollowsTheCommandsArcFromTheLidar) {
+  const WallScan wall = wallAhead(0.3);
+  const double sensor_x = ArbiterParams{}.dwa.footprint.sensor_x;
+  EXPECT_NEAR(closestAfter(wall.view(), kForward, 0.2, sensor_x), 0.27, 1e-3);      // 3 cm on
+  EXPECT_NEAR(closestAfter(wall.view(), {-0.1, 0.0}, 0.2, sensor_x), 0.305, 1e-3);  // its first sample, at 0.05 s
+  EXPECT_NEAR(closestAfter(wall.view(), {0.0, 1.5}, 0.2, sensor_x), 0.2986, 1e-3);  // the LiDAR swings 1.4 mm on
+  EXPECT_EQ(closestAfter(ScanView{}, kForward, 0.2, sensor_x), 1e9);
+}
+
+TEST(Arbitration, WithALookaheadTheDwaTakesOverBeforeTheDqnsStepEndsWithinTheDistance) {
+  ArbiterParams params;
+  const WallScan near = wallAhead(0.19);  // beyond 0.17 m now; 0.16 m after a forward step of 0.2 s
+  Arbitration paper{params};
+  EXPECT_EQ(paper.decide(sensing(near.view()), kForward).controller, Controller::kDqn);
+  params.takeover_lookahead = 0.2;
+  Arbitration ahead{params};
+  EXPECT_EQ(ahead.decide(sensing(near.view()), {0.0, 1.5}).controller, Controller::kDqn);  // turning: stays out
+  const Decision taken = ahead.decide(sensing(near.view()), kForward);
+  EXPECT_NE(taken.controller, Controller::kDqn);
+  EXPECT_NEAR(taken.closest, 0.19, 1e-6);  // what the scan says, not the prediction
+  EXPECT_NE(taken.reason.find("the DQN's command would bring it there"), std::string::npos) << taken.reason;
+  EXPECT_EQ(ahead.takeover().takeovers(), 1u);
+}

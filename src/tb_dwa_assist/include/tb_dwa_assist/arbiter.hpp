@@ -26,6 +26,10 @@ struct ScanView {
 // The closest valid return (range_max when there is none; 1e9 without a scan).
 double closestReturn(const ScanView& scan);
 
+// The closest return the LiDAR (sensor_x ahead of base_footprint) would read after driving `cmd` from here, the
+// closest over the arc sampled every 0.05 s for `seconds` (the returns taken as fixed points; range_max without any).
+double closestAfter(const ScanView& scan, Velocity cmd, double seconds, double sensor_x);
+
 // The returns as world points, measured from the LiDAR sensor_x ahead of base_footprint at `pose`.
 std::vector<Point> scanPoints(const ScanView& scan, const Pose2D& pose, double sensor_x);
 

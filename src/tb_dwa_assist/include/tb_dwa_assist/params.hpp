@@ -17,6 +17,8 @@ struct ArbiterParams {
   DwaConfig dwa = defaultDwa();
   double takeover_distance = 0.17;  // m: the DWA drives when the closest scan return is this close (paper §3.4)
   HandBack hand_back;               // when it gives control back (ours: release_margin, release_scans, ...)
+  double takeover_lookahead = 0.0;  // s: also take over when the DQN's command would bring the closest return
+                                    // within the distance this soon (0: the paper's rule on the scan alone)
   // Map and global path
   double inflation = 0.14;      // m: A* keeps the robot centre this far from occupied cells
   double lookahead = 0.4;       // m along the A* path
