@@ -17,7 +17,7 @@ catkin_package(INCLUDE_DIRS include LIBRARIES tb_dwa_core)
 # The planner core: plain C++17, no ROS headers.
 add_library(tb_dwa_core src/grid.cpp src/obstacles.cpp src/trajectory.cpp src/window.cpp src/critics.cpp
   src/dwa.cpp src/astar.cpp src/stuck.cpp src/params.cpp src/takeover.cpp src/arbiter.cpp src/arbitration.cpp src/freshness.cpp
-  src/stamps.cpp src/hold.cpp)
+  src/stamps.cpp src/hold.cpp src/sensor_log.cpp)
 target_include_directories(tb_dwa_core PUBLIC include)
 # The core is ours alone, so every warning is an error there (ROS headers in the node are not held to it).
 target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -25,7 +25,7 @@ target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconvers
 target_compile_options(tb_dwa_core PRIVATE -fno-semantic-interposition)
 
 # The node and its message and parameter translations: ROS-side, kept out of the core.
-add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/tf_poses.cpp)
+add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/sensor_inputs.cpp src/tf_poses.cpp)
 target_include_directories(dwa_arbiter PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(dwa_arbiter tb_dwa_core ${catkin_LIBRARIES})
 add_dependencies(dwa_arbiter ${catkin_EXPORTED_TARGETS})
@@ -47,7 +47,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dwa_core test/test_window.cpp test/test_trajectory.cpp test/test_critics.cpp
     test/test_dwa.cpp test/test_astar.cpp test/test_grid.cpp test/test_params.cpp test/test_arbiter.cpp
     test/test_arbitration.cpp test/test_hold.cpp
-    test/test_freshness.cpp test/test_stamps.cpp test/test_closed_loop.cpp test/main.cpp)
+    test/test_freshness.cpp test/test_stamps.cpp test/test_sensor_log.cpp test/test_closed_loop.cpp test/main.cpp)
   target_link_libraries(test_dwa_core tb_dwa_core)
   find_package(rostest REQUIRED)
   add_rostest(test/walls.test)

@@ -212,6 +212,12 @@ const char* outcomeName(DriveHomeOutcome outcome) {
   return "?";
 }
 
+DriveClock::Elapsed DriveClock::step(double sim, double wall, bool held) {
+  if (held) held_sim_ += sim - last_sim_, held_wall_ += wall - last_wall_;
+  last_sim_ = sim, last_wall_ = wall;
+  return {sim - start_sim_ - held_sim_, wall - start_wall_ - held_wall_};
+}
+
 DriveHomeLimits driveHomeLimits(double tolerance, double timeout, const ArbiterParams& p) {
   DriveHomeLimits limits;
   limits.tolerance = tolerance > 0 ? tolerance : p.home_tolerance;

@@ -16,4 +16,17 @@ std::optional<Hold> holdOf(const Overrides& o, double teleop_timeout) {
   return Hold{text, *o.teleop};
 }
 
+bool PersonInputs::estop(bool pressed) {
+  const bool changed = pressed != estop_;
+  estop_ = pressed;
+  return changed;
+}
+
+bool PersonInputs::teleop(const Velocity& cmd, double wall) {
+  const bool first = !teleop_;
+  teleop_ = cmd;
+  teleop_wall_ = wall;
+  return first;
+}
+
 }  // namespace tb_dwa_assist

@@ -115,6 +115,16 @@ diagnostic_msgs::DiagnosticStatus diagnosticStatus(const Decision& d, const Arbi
   return status;
 }
 
+void fillState(tb_msgs::ArbiterState& state, const Decision& d, const Arbitration& core) {
+  state.controller = controllerConstant(d.controller);
+  state.reason = d.reason;
+  state.closest_obstacle = d.closest;
+  state.cmd = twist(d.cmd);
+  state.takeovers = core.takeover().takeovers();
+  state.dwa_steps = core.dwaSteps();
+  state.dqn_steps = core.dqnSteps();
+}
+
 std::string outcomeConstant(DriveHomeOutcome o) {
   using R = tb_msgs::DriveHomeResult;
   switch (o) {

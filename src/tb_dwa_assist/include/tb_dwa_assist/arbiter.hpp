@@ -140,6 +140,22 @@ struct DriveHomeStep {
   double elapsed_wall = 0.0;  // s (wall)
 };
 
+// A drive home's times since the goal arrived (sim, wall: s), less the time a person held the robot: that time is
+// neither the drive's nor its timeout's.
+class DriveClock {
+ public:
+  DriveClock(double sim, double wall) : start_sim_(sim), start_wall_(wall), last_sim_(sim), last_wall_(wall) {}
+  struct Elapsed {
+    double sim = 0.0, wall = 0.0;
+  };
+  // At a step whose decision was `held` (the time since the last step counts as held).
+  Elapsed step(double sim, double wall, bool held);
+
+ private:
+  double start_sim_, start_wall_, last_sim_, last_wall_;
+  double held_sim_ = 0.0, held_wall_ = 0.0;
+};
+
 // One drive home, step by step from the goal's arrival on.
 class DriveHome {
  public:

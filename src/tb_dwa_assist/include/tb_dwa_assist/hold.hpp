@@ -24,4 +24,18 @@ struct Hold {
 // Nothing: no one holds the robot.
 std::optional<Hold> holdOf(const Overrides& overrides, double teleop_timeout);
 
+// The e_stop and teleop/cmd_vel inputs as they arrive (wall time in s).
+class PersonInputs {
+ public:
+  bool estop(bool pressed);                       // true when this changes the e-stop
+  bool teleop(const Velocity& cmd, double wall);  // true for the first teleop command
+  bool estopped() const { return estop_; }
+  Overrides at(double wall) const { return {estop_, teleop_, teleop_ ? wall - teleop_wall_ : 0.0}; }
+
+ private:
+  bool estop_ = false;
+  std::optional<Velocity> teleop_;
+  double teleop_wall_ = 0.0;
+};
+
 }  // namespace tb_dwa_assist

@@ -9,6 +9,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/node_handle.h>
 #include <sensor_msgs/LaserScan.h>
+#include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DwaCandidates.h>
 
 #include <cstdint>
@@ -36,6 +37,9 @@ geometry_msgs::Twist twist(const Velocity& v);
 
 // A decision's controller as tb_msgs::ArbiterState names it.
 std::uint8_t controllerConstant(Controller controller);
+
+// The decision and the core's counters into `state` (its header and dqn_cmd are the caller's).
+void fillState(tb_msgs::ArbiterState& state, const Decision& decision, const Arbitration& core);
 
 // The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
 std::string outcomeConstant(DriveHomeOutcome outcome);
