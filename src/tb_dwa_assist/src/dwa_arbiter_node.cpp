@@ -227,6 +227,7 @@ class Arbiter {
       state = tb_msgs::ArbiterState();
       publish(d.decision, state, pose);  // a stop once the drive ends
       if (d.outcome != tb::DriveHomeOutcome::kContinue) {
+        result.last_scan = used_scan_;
         lock.unlock();
         finish(d.outcome, target, controller, result);
         return;

@@ -1,6 +1,8 @@
 """The reset strategies against a fake service and a fake drive_home client: what each sends, the stamp the next
 episode's first scan must be newer than, and the fallbacks."""
 
+import threading
+
 import pytest
 import rospy
 from geometry_msgs.msg import Pose2D
@@ -32,7 +34,9 @@ class FakeDrive:
         self.up, self.sent, self.cancelled = up, [], False
         self._result = None
         if success is not None:
-            self._result = DriveHomeResult(success, outcome, 1.25, Pose2D(2.6, 1.9, -1.5708), "stuck")
+            self._result = DriveHomeResult(
+                success=success, outcome=outcome, distance=1.25, start=Pose2D(2.6, 1.9, -1.5708), controller="stuck"
+            )
 
     def server_up(self) -> bool:
         return self.up
@@ -140,3 +144,19 @@ def test_an_arbiter_that_dies_with_the_goal_cancels_it(streams):
 def test_nothing_to_report_before_the_first_drive():
     assert DriveHomeReset(FakeDrive(), (0.0, 0.0)).report() is None
     assert NoReset().report() is None
+
+
+def test_the_episode_starts_after_the_scan_answering_the_drives_closing_stop(streams):
+    """The result names the scan of the drive's last decision; its closing stop is answered by the next scan,
+    however late that comes (a quiet period alone would take the one before it on a loaded machine)."""
+    drive = FakeDrive()
+    drive._result.last_scan = stamp(3.0)
+
+    def answer() -> None:
+        threading.Event().wait(0.3)
+        streams.on_scan(scan(3.2), stamp(3.2))
+
+    threading.Thread(target=answer).start()
+    still = []
+    assert DriveHomeReset(drive, (0.0, 0.0))(streams, lambda: still.append(1)) == stamp(3.2)
+    assert still == [1]

@@ -213,3 +213,16 @@ def test_settle_returns_the_last_stamp_once_scans_stop():
     time.sleep(0.005)
     assert s.settle(quiet=0.05) == stamp(2.0)
     assert done.is_set()
+
+
+def test_settle_after_a_stamp_waits_for_the_scan_after_it_however_late():
+    s = streams()
+    s.on_scan(scan(1.0), stamp(1.0))
+
+    def late() -> None:
+        time.sleep(0.2)  # four quiet periods: the quiet rule alone would return 1.0
+        s.on_scan(scan(1.2), stamp(1.2))
+
+    threading.Thread(target=late).start()
+    assert s.settle(quiet=0.05, after=stamp(1.0)) == stamp(1.2)
+    assert s.settle(quiet=0.05, after=stamp(1.2), limit=0.1) == stamp(1.2)  # none comes: at the limit, the latest

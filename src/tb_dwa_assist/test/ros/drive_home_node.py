@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Drive-home from five poses in maze_physical ends within tolerance of (0, 0)."""
+"""Drive-home from five poses in maze_physical ends within tolerance of (0, 0), and its result names the scan its
+closing stop answers."""
 
 import math
+import threading
 import unittest
 
 import actionlib
@@ -9,6 +11,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Pose2D
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
 
 from tb_msgs.msg import DriveHomeAction, DriveHomeGoal, DriveHomeResult
 from tb_msgs.srv import Teleport
@@ -24,6 +27,8 @@ class TestDriveHome(unittest.TestCase):
         teleport = rospy.ServiceProxy("/stage_sim/teleport", Teleport)
         client = actionlib.SimpleActionClient("drive_home", DriveHomeAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(30.0)), "no drive_home action server")
+        scans: list[rospy.Time] = []
+        rospy.Subscriber("scan", LaserScan, lambda m: scans.append(m.header.stamp))
         for x, y, yaw in POSES:
             self.assertTrue(teleport(Pose2D(x, y, yaw)).success)
             goal = DriveHomeGoal(target=Pose2D(0.0, 0.0, 0.0), tolerance=0.1, timeout=120.0)
@@ -33,6 +38,14 @@ class TestDriveHome(unittest.TestCase):
             truth = rospy.wait_for_message("/stage_sim/ground_truth", Odometry, timeout=10.0).pose.pose.position
             self.assertTrue(result.success, f"from ({x}, {y}): {result.outcome}, {result.distance:.2f} m left")
             self.assertLess(math.hypot(truth.x, truth.y), 0.15, f"from ({x}, {y}) ended at ({truth.x}, {truth.y})")
+            # The result names the scan of the last decision; the drive's closing stop steps the simulator once more,
+            # and the scan answering it is the one a next episode starts from.
+            self.assertGreater(result.last_scan.to_sec(), 0.0, "no last_scan in the result")
+            for _ in range(50):
+                if scans and scans[-1] > result.last_scan:
+                    break
+                threading.Event().wait(0.1)
+            self.assertGreater(scans[-1], result.last_scan, "no scan answered the drive's closing stop")
 
     def test_unreachable_target_is_refused(self) -> None:
         if not rospy.core.is_initialized():

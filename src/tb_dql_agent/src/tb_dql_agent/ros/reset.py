@@ -109,6 +109,7 @@ class DriveHomeReset(Reset):
         self.result_wait = result_wait  # the status can report the end before the result message has arrived
         self.resets = 0
         self.failures = 0
+        self.last_result: object | None = None  # the last drive's DriveHomeResult, if one came
 
     def wait_ready(self, timeout: float) -> None:
         if not self.client.wait_for_server(timeout):
@@ -116,7 +117,10 @@ class DriveHomeReset(Reset):
 
     def __call__(self, streams: StreamSync, still: Callable[[], None]) -> rospy.Time:
         driven = self.drive()
-        stamp = streams.settle()  # the drive's last scans are still coming
+        # The drive's closing stop is answered by the scan after its last decision's: the episode starts from there.
+        # Without a result (the arbiter died), once scans stop coming.
+        last = self.last_result.last_scan if self.last_result is not None else None
+        stamp = streams.settle(after=last)
         if driven or self.fallback is None:
             still()  # one still step: the observation the next episode starts from
         else:
@@ -127,6 +131,7 @@ class DriveHomeReset(Reset):
         """Drive home; False (counted, warned) if the arbiter is absent, fails, or dies with the goal."""
         client = self.client
         self.resets += 1
+        self.last_result = None
         up_by = time.monotonic() + self.server_wait
         while not client.server_up() and time.monotonic() < up_by and not rospy.is_shutdown():
             threading.Event().wait(0.05)
@@ -149,6 +154,7 @@ class DriveHomeReset(Reset):
                 break
             threading.Event().wait(0.05)
             result = client.result()
+        self.last_result = result
         if result is not None and result.success:
             return True
         self.failures += 1

@@ -160,8 +160,14 @@ class StreamSync:
         with self.cond:
             return max(self.last_stamp, self.scan.header.stamp)
 
-    def settle(self, quiet: float = 0.05, limit: float = 1.0) -> rospy.Time:
-        """The latest stamp once no scan has arrived for `quiet` wall s (a drive's last scans are in flight)."""
+    def settle(self, quiet: float = 0.05, limit: float = 1.0, after: rospy.Time | None = None) -> rospy.Time:
+        """The latest stamp once a scan stamped after `after` has come (up to `limit` wall s; in lockstep it is the
+        simulator's answer to the last command), or without `after` (or a zero one) once no scan has arrived for
+        `quiet` wall s: a drive's last scans are in flight, and under load one can take longer than `quiet`."""
+        if after is not None and not after.is_zero():
+            with self.cond:
+                self.cond.wait_for(lambda: self.scan is not None and self.scan.header.stamp > after, timeout=limit)
+            return self.latest_stamp()
         for _ in range(round(limit / quiet)):
             with self.cond:
                 before = self.scan.header.stamp
