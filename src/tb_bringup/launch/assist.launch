@@ -9,6 +9,7 @@
   <arg name="reset" default="drive" doc="between episodes: drive (DWA drive-home action) or service (teleport)"/>
   <arg name="assisted_replay" default="executed" doc="what replay stores when the DWA drove: executed, skip or dqn"/>
   <arg name="takeover_distance" default="0.17"/>
+  <arg name="takeover_lookahead" default="0.0" doc="s: the takeover also on where the DQN's command leads (0: paper)"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
   <arg name="evaluate" default="" doc="path of a checkpoint: greedy evaluation (out/eval.csv) instead of training"/>
   <arg name="respawn" default="false"
@@ -49,6 +50,7 @@
   </include>
   <include file="$(find tb_dwa_assist)/launch/arbiter.launch">
     <arg name="takeover_distance" value="$(arg takeover_distance)"/>
+    <arg name="takeover_lookahead" value="$(arg takeover_lookahead)"/>
     <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include file="$(find tb_dql_agent)/launch/agent.launch">

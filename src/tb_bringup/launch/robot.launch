@@ -16,6 +16,7 @@
   <arg name="goal_source" default="map" doc="map (free space of /map) or list (goals in params)"/>
   <arg name="assist" default="true" doc="false: DQL alone (the arbiter only drives home between episodes)"/>
   <arg name="takeover_distance" default="0.17" doc="m: the DWA drives when the closest obstacle is this close"/>
+  <arg name="takeover_lookahead" default="0.0" doc="s: the takeover also on where the DQN's command leads (0: paper)"/>
   <arg name="overrides" default="{}" doc="YAML mapping merged over the config, e.g. {task: {max_steps: 300}}"/>
   <arg name="record" default="false" doc="record a bag of scan, odom, commands, arbiter state, goal, metrics, map, tf"/>
   <arg name="view" default="false" doc="write a live PNG view to OUT/view/live.png every view_period wall s"/>
@@ -53,6 +54,7 @@
   </group>
   <include file="$(find tb_dwa_assist)/launch/arbiter.launch">
     <arg name="takeover_distance" value="$(eval arg('takeover_distance') if str(arg('assist')).lower() == 'true' else 0.0)"/>
+    <arg name="takeover_lookahead" value="$(arg takeover_lookahead)"/>
     <arg name="sync_to_clock" value="false"/>
     <arg name="respawn" value="$(arg respawn)"/>
   </include>

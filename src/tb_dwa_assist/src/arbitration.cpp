@@ -73,7 +73,7 @@ Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
     return d;
   }
   // The rule sees the closest return now, or where the DQN's command is taking the robot (takeover_lookahead).
-  const double predicted = params_.takeover_lookahead > 0.0
+  const double predicted = params_.takeover_lookahead > 0.0 && params_.takeover_distance > 0.0
                                ? closestAfter(in.scan, dqn, params_.takeover_lookahead, params_.dwa.footprint.sensor_x)
                                : d.closest;
   const double judged = std::min(d.closest, predicted);

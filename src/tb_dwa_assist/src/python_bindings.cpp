@@ -173,6 +173,7 @@ PYBIND11_MODULE(_core, m) {
           },
           py::arg("params"), "From config/dwa.yaml's mapping; unknown keys and bad values are a ValueError.")
       .def_readonly("takeover_distance", &tb::ArbiterParams::takeover_distance)
+      .def_readonly("takeover_lookahead", &tb::ArbiterParams::takeover_lookahead)
       .def_property_readonly("release_margin", [](const tb::ArbiterParams& p) { return p.hand_back.margin; })
       .def_property_readonly("release_scans", [](const tb::ArbiterParams& p) { return p.hand_back.scans; })
       .def_property_readonly("max_assist_steps", [](const tb::ArbiterParams& p) { return p.hand_back.max_steps; })

@@ -52,6 +52,14 @@ def arm_takeover(arm: str, distance: float | None = None) -> float:
     return takeover_distance() if distance is None else distance
 
 
+def arm_lookahead(arm: str, lookahead: float | None = None) -> float:
+    """The arm's takeover look-ahead (s): `lookahead` (default dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
+    if arm != "dql_dwa":
+        return 0.0
+    shipped = yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text()).get("takeover_lookahead", 0.0)
+    return float(shipped if lookahead is None else lookahead)
+
+
 def code_version() -> str | None:
     try:
         done = subprocess.run(
@@ -144,6 +152,7 @@ def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | No
         f"episodes:={args.episodes}",
         f"out:={run}",
         f"takeover_distance:={arm_takeover(arm, args.takeover_distance)}",
+        f"takeover_lookahead:={arm_lookahead(arm, args.takeover_lookahead)}",
     ]
     train += ["resume:=true", *(["record:=true"] if args.record else [])]
     started = time.monotonic()
@@ -170,7 +179,11 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
         map_yaml=str(map_yaml or ""),
         eval_episodes=args.eval_episodes,
         overrides=yaml.safe_load(args.overrides) or None,
-        dwa_overrides=yaml.safe_load(args.dwa_overrides) or None,
+        dwa_overrides={
+            **(yaml.safe_load(args.dwa_overrides) or {}),
+            **({"takeover_lookahead": args.takeover_lookahead} if args.takeover_lookahead is not None else {}),
+        }
+        or None,
     )
 
 
@@ -249,6 +262,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="m: the DQL + DWA arm's takeover distance (default: config/dwa.yaml's, the paper's 0.17)",
     )
     p.add_argument(
+        "--takeover-lookahead",
+        type=float,
+        help="s: the DQL + DWA arm's takeover also on where the DQN's command leads this soon (default: "
+        "config/dwa.yaml's, 0: the paper's rule on the scan alone; 0.2 for a noisy LiDAR)",
+    )
+    p.add_argument(
         "--dwa-overrides", default="{}", help="in-process: YAML mapping over config/dwa.yaml (an arbiter variant)"
     )
     p.add_argument("--record", action="store_true", help="graph: record a bag of every run")
@@ -262,6 +281,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.error("--seeds, --episodes and --jobs: expected >= 1, --eval-episodes >= 0")
     if args.takeover_distance is not None and not (0.0 < args.takeover_distance < 3.5):
         p.error(f"--takeover-distance: expected a distance in (0, 3.5) m, got {args.takeover_distance}")
+    if args.takeover_lookahead is not None and not (0.0 <= args.takeover_lookahead <= 2.0):
+        p.error(f"--takeover-lookahead: expected seconds in [0, 2], got {args.takeover_lookahead}")
     for option in ("overrides", "dwa_overrides"):
         text = getattr(args, option)
         try:
@@ -333,6 +354,7 @@ def main(argv: list[str] | None = None) -> int:
         "backend": args.backend,
         "method": args.method,
         "takeover_distance": {arm: arm_takeover(arm, args.takeover_distance) for arm in args.arms},
+        "takeover_lookahead": {arm: arm_lookahead(arm, args.takeover_lookahead) for arm in args.arms},
         "localization": LOCALIZATION[args.map_source],
         "map": None if map_yaml is None else str(map_yaml),
         "reset": "drive home (DWA), teleport when it fails",

@@ -179,3 +179,23 @@ def test_a_takeover_distance_variant_reaches_the_assisted_arm_and_its_evaluation
     assert exc.value.code == 2 and "--takeover-distance: expected a distance in (0, 3.5) m, got -0.1" in (
         capsys.readouterr().err
     )
+
+
+def test_a_takeover_lookahead_reaches_the_assisted_arms_arbiter_and_a_bad_one_is_refused(tmp_path, capsys):
+    out = tmp_path / "fig6"
+    args = ["--backend", "inprocess", "--noise", "none", "--seeds", "1", "--episodes", "1", "--eval-episodes", "0"]
+    args += ["--map-source", "world", "--jobs", "1", "--out", str(out), "--takeover-lookahead", "0.2"]
+    args += ["--arms", "dql_dwa", "--overrides", "{task: {max_steps: 25}, learner: {replay_capacity: 5000}}"]
+    assert fig6_main(args) == 0
+    summary = json.loads((out / "fig6_summary.json").read_text())
+    assert summary["protocol"]["takeover_lookahead"] == {"dql_dwa": 0.2}
+    run = json.loads((out / "dql_dwa" / "seed_0" / "run.json").read_text())
+    assert run["run"]["dwa_overrides"] == {"takeover_lookahead": 0.2}
+    world = load_world("maze_physical", noise_profile("none").robot_radius)
+    env = make_env(AssistRun(seed=0, dwa_overrides={"takeover_lookahead": 0.2}), world, noise_profile("none"), 0.17)
+    assert env.params.takeover_lookahead == 0.2
+    with pytest.raises(SystemExit) as exc:
+        fig6_main(["--takeover-lookahead", "-1", "--out", str(tmp_path)])
+    assert exc.value.code == 2 and "--takeover-lookahead: expected seconds in [0, 2], got -1.0" in (
+        capsys.readouterr().err
+    )
