@@ -48,6 +48,15 @@ def ros_seconds(time_ns: int) -> float:
     return float(sec) + 1e-9 * float(nsec)
 
 
+def scan_layout(lidar) -> tuple[float, float, float, float]:
+    """(angle_min, angle_increment, range_min, range_max) as a sensor_msgs/LaserScan carries them: float32. The
+    nodes read these, and a beam's angle off by the rounding (3e-8 rad at the last beam) moves a return across a
+    1 cm cell now and then: graph and in-process runs used to part there."""
+    return tuple(
+        float(np.float32(x)) for x in (lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+    )
+
+
 def wrap(a: float) -> float:
     """tb_dwa_assist::wrapAngle, operation for operation."""
     a = math.fmod(a + math.pi, 2.0 * math.pi)
@@ -106,7 +115,7 @@ class LocalizedPose:
 
     def __init__(self, saved: SavedMap, config: SlamConfig, sim_config: SimConfig, spawn: Pose, seed: int = 0):
         lidar = sim_config.lidar
-        self.layout = (lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+        self.layout = scan_layout(lidar)
         self.slam = GridSlam(
             config,
             sensor=(lidar.mount_x, lidar.mount_y, 0.0),
@@ -183,6 +192,7 @@ class AssistEnv:
         (world_map_server)."""
         self.sim = Simulator(world, sim_config, seed=seed, start_time_ns=round(sim_config.control_period * 1e9))
         self.lidar = sim_config.lidar
+        self.scan_layout = scan_layout(self.lidar)
         self.params, self.home = params, home or DriveHome()
         self.poses = pose_source or GroundTruthPose(world)
         self.arbiter = dwa.Arbitration(params)  # the node's decisions, with dwa.yaml's hand-back rule
@@ -218,15 +228,15 @@ class AssistEnv:
     def _inputs(self) -> dict:
         """What the node's command callback hands the core: the pose at the scan, odometry's velocity, the scan and
         its stamp as the controller's time."""
-        lidar = self.lidar
+        angle_min, angle_increment, range_min, range_max = self.scan_layout
         return {
             "pose": self._arbiter_pose(),
             "current": self.sim.velocity,
             "ranges": self.ranges,
-            "angle_min": lidar.angle_min,
-            "angle_increment": lidar.angle_increment,
-            "range_min": lidar.range_min,
-            "range_max": lidar.range_max,
+            "angle_min": angle_min,
+            "angle_increment": angle_increment,
+            "range_min": range_min,
+            "range_max": range_max,
             "now": ros_seconds(self.sim.time_ns),
         }
 
