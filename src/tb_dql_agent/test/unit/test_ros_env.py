@@ -152,3 +152,23 @@ def test_wait_ready_waits_for_the_sensors_then_the_reset():
         env.wait_ready(0.2)
     env, _, _ = make()
     env.wait_ready(0.2)
+
+
+def test_behind_the_arbiter_wait_ready_also_waits_for_its_goal_subscription():
+    class Connecting(FakePublisher):
+        def __init__(self) -> None:
+            super().__init__(connections=0)
+            self.asked = 0
+
+        def get_num_connections(self) -> int:
+            self.asked += 1
+            return int(self.asked > 3)  # the arbiter's subscription connects on the 4th look
+
+    env, _, _ = make(decide=lambda cmd: None)
+    env.goal_pub = Connecting()
+    env.wait_ready(1.0)
+    assert env.goal_pub.asked == 4
+    alone, _, _ = make()  # no arbiter: nobody needs to hear the goal first
+    alone.goal_pub = Connecting()
+    alone.wait_ready(1.0)
+    assert alone.goal_pub.asked == 0

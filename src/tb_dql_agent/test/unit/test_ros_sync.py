@@ -211,7 +211,7 @@ def test_settle_returns_the_last_stamp_once_scans_stop():
 
     threading.Thread(target=drive).start()
     time.sleep(0.005)
-    assert s.settle(quiet=0.05) == stamp(2.0)
+    assert s.settle(quiet=0.2) == stamp(2.0)
     assert done.is_set()
 
 

@@ -52,8 +52,11 @@ class RosEnv:
 
     def wait_ready(self, timeout: float = 60.0) -> None:
         odom = self.streams.wait_ready(timeout)
+        # In lockstep a command or a goal sent before the arbiter's subscription is connected arrives late or not at
+        # all: the arbiter would steer the first episode's takeovers to no goal (1 m ahead) for a while.
+        publishers = [self.cmd_pub, *([self.goal_pub] if self.streams.use_arbiter else [])]
         for _ in range(int(timeout / 0.05)):
-            if self.cmd_pub.get_num_connections() > 0:
+            if all(p.get_num_connections() > 0 for p in publishers):
                 break
             threading.Event().wait(0.05)
         child = odom.child_frame_id
