@@ -52,9 +52,10 @@ def scan_layout(lidar) -> tuple[float, float, float, float]:
     """(angle_min, angle_increment, range_min, range_max) as a sensor_msgs/LaserScan carries them: float32. The
     nodes read these, and a beam's angle off by the rounding (3e-8 rad at the last beam) moves a return across a
     1 cm cell now and then: graph and in-process runs used to part there."""
-    return tuple(
+    angle_min, angle_increment, range_min, range_max = (
         float(np.float32(x)) for x in (lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
     )
+    return angle_min, angle_increment, range_min, range_max
 
 
 def wrap(a: float) -> float:
