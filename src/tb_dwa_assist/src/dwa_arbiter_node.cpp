@@ -11,7 +11,6 @@
 #include <tb_msgs/DriveHomeAction.h>
 
 #include <atomic>
-#include <cmath>
 #include <memory>
 #include <mutex>
 #include <optional>

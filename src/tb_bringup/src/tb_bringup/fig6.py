@@ -29,6 +29,7 @@ from pathlib import Path
 import yaml
 
 from tb_bringup.analyze import plot_fig6
+from tb_bringup.assist_env import arbiter_params
 from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_one
 from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
 from tb_bringup.results import markdown_table
@@ -40,24 +41,18 @@ PAPER = {"DQL + DWA": 28, "DQL alone": 2}  # Fig. 6: cumulative goals after 77 e
 LOCALIZATION = {"saved": "saved_map", "world": "ground_truth", "truth": "perfect", "slam": "slam_mapping"}
 
 
-def takeover_distance() -> float:
-    """The arbiter's shipped takeover distance (config/dwa.yaml): the DQL + DWA arm's."""
-    return float(yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text())["takeover_distance"])
-
-
 def arm_takeover(arm: str, distance: float | None = None) -> float:
-    """The arm's takeover distance: `distance` (default dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
+    """The arm's takeover distance: `distance` (default config/dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
     if arm != "dql_dwa":
         return 0.0
-    return takeover_distance() if distance is None else distance
+    return arbiter_params().takeover_distance if distance is None else distance
 
 
 def arm_lookahead(arm: str, lookahead: float | None = None) -> float:
-    """The arm's takeover look-ahead (s): `lookahead` (default dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
+    """The arm's takeover look-ahead (s): `lookahead` (default config/dwa.yaml's) for DQL + DWA, 0 for DQL alone."""
     if arm != "dql_dwa":
         return 0.0
-    shipped = yaml.safe_load(share("tb_dwa_assist", "config", "dwa.yaml").read_text()).get("takeover_lookahead", 0.0)
-    return float(shipped if lookahead is None else lookahead)
+    return arbiter_params().takeover_lookahead if lookahead is None else lookahead
 
 
 def code_version() -> str | None:
