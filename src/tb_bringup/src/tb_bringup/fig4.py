@@ -1,5 +1,6 @@
 """Fig. 4 as an experiment: static, scenario and dynamic ε × seeds in arena_4x4 under one protocol variant
-(config/fig4_variants.yaml), in parallel local processes, summarised in fig4_summary.json.
+(config/fig4_variants.yaml), summarised in fig4_summary.json. The runs train as populations (tb_dql_agent's
+population.py: the members' updates batched, each run's files as a run alone writes them), one per local process.
 
     python -m tb_bringup.fig4 --variant list
     python -m tb_bringup.fig4 --variant paper --seeds 5 --episodes 818 --out runs/fig4_paper --jobs 2
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig4_variants import Variant, load_variants
 from tb_bringup.results import (
     convergence_episode,
@@ -30,6 +32,7 @@ from tb_bringup.results import (
 )
 from tb_common.config import ConfigError
 from tb_dql_agent.config import METHODS, default_config_path
+from tb_dql_agent.population import check_memory
 from tb_stage_sim.config import noise_profiles
 
 CONVERGENCE_WINDOW = 50  # episodes of the windowed goal rate whose 90 % of final value marks convergence
@@ -40,17 +43,45 @@ def run_overrides(method: str, seed: int, episodes: int) -> dict:
     return {"run": {"seed": seed, "episodes": episodes}, "exploration": {"method": method}}
 
 
-def run_one(config_path: str, variant: Variant, method: str, seed: int, episodes: int, out: str) -> str:
+def run_group(config_path: str, variant: Variant, runs: list[tuple[str, int]], episodes: int, out: str) -> str:
+    """Train (or resume) these (method, seed) runs as one population in this process."""
     from tb_bringup.train import build, greedy_evaluation
-    from tb_dql_agent.trainer import train
+    from tb_dql_agent.population import train_population
+    from tb_dql_agent.trainer import RunFiles
 
-    config = variant.config(config_path, run_overrides(method, seed, episodes))
-    sim_config = variant.sim_config()
-    trainer = build(config, sim_config)
+    files = []
+    for method, seed in runs:
+        config = variant.config(config_path, run_overrides(method, seed, episodes))
+        sim_config = variant.sim_config()
+        trainer = build(config, sim_config)
+        greedy = greedy_evaluation(config, sim_config)
+        files.append(RunFiles(trainer, Path(out) / f"{method}_s{seed}", resume=True, greedy=greedy))
     started = time.monotonic()
-    train(trainer, Path(out), resume=True, greedy=greedy_evaluation(config, sim_config))
-    steps = trainer.metrics[-1].env_steps if trainer.metrics else 0
-    return f"{method} seed {seed}: {steps} steps in {time.monotonic() - started:.0f} s"
+    train_population(files)
+    steps = sum(f.trainer.env_steps for f in files)
+    names = ", ".join(f"{m} seed {s}" for m, s in runs)
+    return f"{names}: {steps} steps in {time.monotonic() - started:.0f} s"
+
+
+def groups(runs: list[tuple[str, int]], jobs: int, population: int | None) -> list[list[tuple[str, int]]]:
+    """Runs split into populations of `population` members (None: as evenly as the jobs allow)."""
+    if not runs:
+        return []
+    size = population or -(-len(runs) // jobs)
+    return [runs[i : i + size] for i in range(0, len(runs), size)]
+
+
+def population_size(text: str) -> int | None:
+    """--population: a positive integer, or 'auto'."""
+    if text == "auto":
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise ConfigError(f"--population: expected a positive integer or 'auto', got {text!r}")
+    return value
 
 
 def _complete(path: Path, episodes: int) -> bool:
@@ -105,7 +136,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=818)
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local processes")
+    p.add_argument(
+        "--population",
+        default="auto",
+        help="runs per process, trained as one population (default auto: the runs spread over --jobs; 1: one run "
+        "per process)",
+    )
     p.add_argument("--config", default=str(default_config_path()))
     p.add_argument("--plot-only", action="store_true", help="only plot and summarise the runs already in --out")
     return p.parse_args(argv)
@@ -151,17 +188,24 @@ def main(argv: list[str] | None = None) -> int:
         variant = resolve(args)
         out = Path(args.out)
         protocol = {"variant": variant.name, "noise": variant.noise, "train": variant.train, "config": args.config}
+        population = population_size(args.population)
+        runs = [(m, s) for s in range(args.seeds) for m in args.methods]
+        todo = (
+            []
+            if args.plot_only
+            else [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
+        )
+        batches = groups(todo, args.jobs, population)
+        # what the populations running at once can come to hold, before any is built
+        at_once = [r for g in batches[: args.jobs] for r in g]
+        check_memory([variant.config(args.config, run_overrides(m, s, args.episodes)) for m, s in at_once])
         check_protocol(out, protocol)
     except ConfigError as exc:
         print(f"fig4: {exc}", file=sys.stderr)
         return 2
-    runs = [(m, s) for s in range(args.seeds) for m in args.methods]
-    if not args.plot_only:
-        todo = [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
+    if batches:
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-            futures = [
-                pool.submit(run_one, args.config, variant, m, s, args.episodes, str(out / f"{m}_s{s}")) for m, s in todo
-            ]
+            futures = [pool.submit(run_group, args.config, variant, g, args.episodes, str(out)) for g in batches]
             for f in as_completed(futures):
                 print(f.result(), flush=True)
     by_method: dict = {}
@@ -199,4 +243,5 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    reexec_with_one_blas_thread("tb_bringup.fig4")
     sys.exit(main())

@@ -31,6 +31,7 @@ import yaml
 from tb_bringup.analyze import plot_fig6
 from tb_bringup.assist_env import arbiter_params
 from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_one
+from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
 from tb_bringup.results import markdown_table
 from tb_common.paths import share
@@ -373,9 +374,5 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    if "OPENBLAS_NUM_THREADS" not in os.environ:
-        # One run per core: numpy's BLAS threads in each would spin on the other runs' cores. BLAS reads its thread
-        # count once, as numpy loads, so the command starts again with it set.
-        os.environ["OPENBLAS_NUM_THREADS"] = "1"
-        os.execv(sys.executable, [sys.executable, "-m", "tb_bringup.fig6", *sys.argv[1:]])
+    reexec_with_one_blas_thread("tb_bringup.fig6")
     sys.exit(main())

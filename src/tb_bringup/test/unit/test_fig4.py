@@ -116,6 +116,19 @@ def test_fig4_writes_the_summary(tmp_path, capsys):
     assert "holds runs of noise 'gazebo', not noise 'none'; choose another --out" in capsys.readouterr().err
 
 
+def test_populations_write_what_runs_one_per_process_write(tmp_path):
+    """--population only chooses how runs share processes: one population of 4 and four of 1 give the same files."""
+    variants = write_variants(tmp_path / "v.yaml")
+    (tmp_path / "t.yaml").write_text(SMALL_TRAIN)
+    args = ["--variants", str(variants), "--config", str(tmp_path / "t.yaml"), "--seeds", "2", "--episodes", "2"]
+    args += ["--methods", "static", "dynamic"]
+    assert fig4_main([*args, "--out", str(tmp_path / "one"), "--jobs", "1", "--population", "4"]) == 0
+    assert fig4_main([*args, "--out", str(tmp_path / "alone"), "--jobs", "2", "--population", "1"]) == 0
+    for run in ("static_s0", "static_s1", "dynamic_s0", "dynamic_s1"):
+        for name in ("metrics.csv", "greedy.csv"):
+            assert (tmp_path / "one" / run / name).read_text() == (tmp_path / "alone" / run / name).read_text()
+
+
 def test_variant_list_names_every_variant(capsys):
     assert fig4_main(["--variant", "list"]) == 0
     listed = capsys.readouterr().out
@@ -145,6 +158,12 @@ def test_variant_list_names_every_variant(capsys):
         ([], "  bad: {noise: loud}\n", r"variant 'bad': noise 'loud': expected one of \['gazebo'"),
         ([], "  bad: {train: {run: {seed: 3}}}\n", r"variant 'bad': train.run.seed is set by the runner"),
         (["--noise", "loud"], "", r"--noise 'loud': expected one of"),
+        (["--population", "0"], "", r"--population: expected a positive integer or 'auto', got '0'"),
+        (
+            ["--episodes", "100000000", "--variant", "bad"],
+            "  bad: {noise: none, train: {learner: {replay_capacity: 1000000000}}}\n",
+            r"population: 3 runs need up to .* GiB of replay memory .* GiB available",
+        ),
     ],
 )
 def test_bad_variants_are_one_line_and_exit_2_before_any_run(tmp_path, capsys, args, extra, message):

@@ -29,12 +29,13 @@ def test_training_runs_and_counts(make_trainer, tmp_path):
     assert len(rows(tmp_path / "metrics.csv")) == 6
 
 
-def test_stop_and_resume_equals_uninterrupted_run(make_trainer, tmp_path):
+@pytest.mark.parametrize("seed", [1, 2])  # seed 2's next goal depends on the last one's (goal_min_separation)
+def test_stop_and_resume_equals_uninterrupted_run(make_trainer, tmp_path, seed):
     straight = tmp_path / "straight"
-    train(make_trainer(), straight)
+    train(make_trainer(run={"seed": seed}), straight)
     split = tmp_path / "split"
-    train(make_trainer(run={"episodes": 3}), split)
-    resumed = make_trainer()
+    train(make_trainer(run={"episodes": 3, "seed": seed}), split)
+    resumed = make_trainer(run={"seed": seed})
     train(resumed, split, resume=True)
     assert rows(split / "metrics.csv") == rows(straight / "metrics.csv")
     a, b = load_checkpoint(split / "checkpoint.pt"), load_checkpoint(straight / "checkpoint.pt")

@@ -12,6 +12,8 @@ from tb_dql_agent import fused
 from tb_dql_agent.config import LearnerConfig
 from tb_dql_agent.network import QNetwork, lecun_uniform_
 
+DROPOUT_STREAM = 0x64726F70  # the dropout generator's second seed word: a stream no integer seed of the run reuses
+
 
 class DQNAgent:
     def __init__(self, config: LearnerConfig, obs_dim: int, n_actions: int, seed: int = 0):
@@ -31,10 +33,17 @@ class DQNAgent:
         self.updates = 0
         self.last_max_q = math.nan
         self._obs = torch.zeros(1, obs_dim)
+        # Dropout masks from a generator of the agent's own (both update paths), not torch's global one: many agents
+        # in one process (a population) keep independent streams.
+        self.dropout_rng = np.random.default_rng([seed, DROPOUT_STREAM])
         # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
         self.fused = (
             fused.FusedUpdate(
-                self.q, self.target, self.optimizer, config.gamma, config.loss, config.double_dqn, config.robotis
+                self.q,
+                self.target,
+                self.optimizer,
+                fused.UpdateRule.of(self.optimizer, config.gamma, config.loss, config.double_dqn, config.robotis),
+                self.dropout_rng,
             )
             if config.fused and fused.supports(self.q, self.optimizer)
             else None
@@ -61,46 +70,55 @@ class DQNAgent:
         self.last_max_q = float(q.max())
         return int(np.argmax(q))
 
+    @property
+    def bootstraps_online(self) -> bool:
+        """ROBOTIS bootstraps from the online network until target_update steps have run."""
+        return self.config.robotis and self.updates < self.config.target_update
+
     def update(
         self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray, done: np.ndarray
     ) -> float:
-        # ROBOTIS bootstraps from the online network until target_update steps have run
-        online = self.config.robotis and self.updates < self.config.target_update
+        online = self.bootstraps_online
         if self.fused is not None:
             loss = self.fused(obs, action, reward, next_obs, done, online)
-            self._count_update()
+            self.count_update()
             return loss
         obs_t, next_t = torch.from_numpy(obs), torch.from_numpy(next_obs)
         act_t = torch.from_numpy(action)
         rew_t, done_t = torch.from_numpy(reward), torch.from_numpy(done)
+        self.q.eval()  # dropout only through the explicit mask below
         with torch.no_grad():  # targets in eval mode, as the actions were chosen
             bootstrap = self.q if online else self.target
-            if online:
-                self.q.eval()
             if self.config.double_dqn:
-                self.q.eval()
                 best = self.q(next_t).argmax(dim=1, keepdim=True)
                 next_q = bootstrap(next_t).gather(1, best).squeeze(1)
             else:
                 next_q = bootstrap(next_t).max(dim=1).values
             target = rew_t + self.config.gamma * (1.0 - done_t) * next_q
             if self.config.robotis:  # Keras fits predict(s) with the action's column replaced: all outputs count
-                self.q.eval()
                 wanted = self.q(obs_t).clone()
                 wanted[torch.arange(len(act_t)), act_t] = target
-        self.q.train()
+        mask = self._dropout_mask(len(act_t))
         if self.config.robotis:
-            loss_t = self.loss_fn(self.q(obs_t), wanted)
+            loss_t = self.loss_fn(self.q(obs_t, mask), wanted)
         else:
-            q = self.q(obs_t).gather(1, act_t.unsqueeze(1)).squeeze(1)
+            q = self.q(obs_t, mask).gather(1, act_t.unsqueeze(1)).squeeze(1)
             loss_t = self.loss_fn(q, target)
         self.optimizer.zero_grad(set_to_none=True)
         loss_t.backward()
         self.optimizer.step()
-        self._count_update()
+        self.count_update()
         return float(loss_t.detach())
 
-    def _count_update(self) -> None:
+    def _dropout_mask(self, rows: int) -> torch.Tensor | None:
+        keep = 1.0 - self.config.dropout
+        if keep >= 1.0:
+            return None
+        out = np.empty((rows, self.config.hidden), dtype=np.float32)
+        return torch.from_numpy(fused.dropout_masks([self.dropout_rng], out[None], keep)[0])
+
+    def count_update(self) -> None:
+        """After each update (a population counts its members' batched updates here): the periodic target sync."""
         self.updates += 1
         if not self.config.robotis and self.updates % self.config.target_update == 0:
             self.target.load_state_dict(self.q.state_dict())

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+Batch = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # obs, action, reward, next_obs, done
+
 
 class ReplayBuffer:
     def __init__(self, capacity: int, obs_dim: int, dtype: str = "float32", seed: int = 0):
@@ -60,7 +62,9 @@ class ReplayBuffer:
         self.count += 1
         self._last_next = nxt
 
-    def sample(self, batch: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, batch: int, out: Batch | None = None) -> Batch:
+        """`batch` transitions drawn uniformly, as (obs, action, reward, next_obs, done); into `out`'s arrays when
+        given (a population's stacked batch), else new ones."""
         if self.count < batch:
             raise ValueError(f"replay: asked for {batch} transitions, only {self.count} stored")
         picked = np.empty(0, dtype=np.int64)
@@ -68,13 +72,25 @@ class ReplayBuffer:
             cand = self.rng.integers(0, self.filled, size=2 * batch)
             picked = np.concatenate([picked, cand[self.valid[cand]]])
         idx = picked[:batch]
-        return (
-            self.obs[idx].astype(np.float32, copy=False),
-            self.action[idx],
-            self.reward[idx],
-            self.obs[self.next_slot[idx]].astype(np.float32, copy=False),
-            self.done[idx],
-        )
+        if out is None:
+            return (
+                self.obs[idx].astype(np.float32, copy=False),
+                self.action[idx],
+                self.reward[idx],
+                self.obs[self.next_slot[idx]].astype(np.float32, copy=False),
+                self.done[idx],
+            )
+        obs, action, reward, next_obs, done = out
+        if self.obs.dtype == obs.dtype:
+            np.take(self.obs, idx, axis=0, out=obs)
+            np.take(self.obs, self.next_slot[idx], axis=0, out=next_obs)
+        else:  # float16 storage: cast while copying
+            obs[...] = self.obs[idx]
+            next_obs[...] = self.obs[self.next_slot[idx]]
+        np.take(self.action, idx, out=action)
+        np.take(self.reward, idx, out=reward)
+        np.take(self.done, idx, out=done)
+        return out
 
     def state_dict(self) -> dict:
         n = self.filled

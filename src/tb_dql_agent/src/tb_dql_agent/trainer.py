@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 from dataclasses import asdict
 from pathlib import Path
 
@@ -31,6 +31,20 @@ from tb_dql_agent.metrics import EpisodeMetrics, StepRecord, append_metrics_row,
 from tb_dql_agent.replay import ReplayBuffer
 from tb_dql_agent.task import GoalSampler, NavigationTask
 from tb_dql_agent.tensorboard import ScalarLog
+
+# Yields the replay memory at each update (the update samples it), is sent the update's loss, returns the
+# episode's metrics (None: stopped mid-episode)
+EpisodeSteps = Generator[ReplayBuffer, float, "EpisodeMetrics | None"]
+
+
+def run_updates(steps: EpisodeSteps, agent: DQNAgent, batch_size: int) -> EpisodeMetrics | None:
+    """Play an episode generator to its end, answering each update with the agent's own."""
+    try:
+        replay = next(steps)
+        while True:
+            replay = steps.send(agent.update(*replay.sample(batch_size)))
+    except StopIteration as end:
+        return end.value
 
 
 def make_exploration(cfg: ExplorationConfig) -> Exploration:
@@ -93,12 +107,18 @@ class Trainer:
         return len(self.metrics)
 
     def run_episode(self, epsilon: float | None = None) -> EpisodeMetrics | None:
-        """Play one episode (learning after every step); None if a stop was requested mid-episode. An episode the
-        robot's side interrupts is played again under the same number; the transitions it stored were real."""
+        """Play one episode (learning after every step); None if a stop was requested mid-episode."""
+        return run_updates(self.episode_steps(epsilon), self.agent, self.config.learner.batch_size)
+
+    def episode_steps(self, epsilon: float | None = None) -> EpisodeSteps:
+        """One episode as a generator that yields the replay memory at each update (whoever runs the update samples
+        it) and takes the update's loss back, so that a population can run its members' updates as one
+        (population.py). An episode the robot's side
+        interrupts is played again under the same number; the transitions it stored were real."""
         interrupted = 0
         while True:
             try:
-                return self._play_episode(epsilon)
+                return (yield from self._play_episode(epsilon))
             except EpisodeInterruptedError as exc:
                 interrupted += 1
                 self.interrupted_episodes += 1
@@ -111,7 +131,7 @@ class Trainer:
                 if self.stop_requested or self.pause_requested:
                     return None
 
-    def _play_episode(self, epsilon: float | None) -> EpisodeMetrics | None:
+    def _play_episode(self, epsilon: float | None) -> EpisodeSteps:
         cfg = self.config
         eps = self.exploration.epsilon if epsilon is None else epsilon
         ranges, pose = self.env.reset()
@@ -122,7 +142,7 @@ class Trainer:
         was_assisted = False
         assigned = 1
         episode_return = 0.0
-        loss_sum, updates = torch.zeros(()), 0
+        loss_sum, updates = 0.0, 0
         max_q_sum, greedy_steps = 0.0, 0
         continues = False
         while True:
@@ -171,7 +191,7 @@ class Trainer:
                     self.takeover_penalty.store(obs, credited, reward, next_obs, terminal, continues)
                     continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
-                    loss_sum += self.agent.update(*self.replay.sample(cfg.learner.batch_size))
+                    loss_sum += yield self.replay
                     updates += 1
             if self.on_step:
                 self.on_step(
@@ -213,7 +233,7 @@ class Trainer:
             goal_rate_trend=summary.goal_rate_trend,
             decision=decision,
             episode_return=episode_return,
-            loss=float(loss_sum) / updates if updates else math.nan,
+            loss=loss_sum / updates if updates else math.nan,
             total_goals=self.total_goals,
             env_steps=self.env_steps,
             method=cfg.exploration.method,
@@ -237,8 +257,10 @@ class Trainer:
             "metrics": [asdict(m) for m in self.metrics],
             "rng": self.rng.bit_generator.state,
             "replay_rng": self.replay.rng.bit_generator.state,
-            "torch_rng": torch.get_rng_state(),
+            "dropout_rng": self.agent.dropout_rng.bit_generator.state,
             "env": self.env.state_dict(),
+            # the next goal is drawn away from the last one (goal_min_separation): a resumed run needs it
+            "goal": None if self.task.goal is None else list(self.task.goal),
         }
         if with_replay:
             state["replay"] = {k: torch.from_numpy(np.asarray(v)) for k, v in self.replay.state_dict().items()}
@@ -273,12 +295,86 @@ class Trainer:
             self.goal_rate.restore([(m.goals, m.goals + 1) for m in self.metrics])
             self.rng.bit_generator.state = state["rng"]
             self.replay.rng.bit_generator.state = state["replay_rng"]
-            torch.set_rng_state(state["torch_rng"])
+            if "dropout_rng" in state:  # a checkpoint from before the agent had its own dropout stream has none
+                self.agent.dropout_rng.bit_generator.state = state["dropout_rng"]
             self.env.load_state_dict(state["env"])
+            if state.get("goal") is not None:
+                self.task.goal = (float(state["goal"][0]), float(state["goal"][1]))
             if "replay" in state:
                 self.replay.load_state_dict({k: v.numpy() for k, v in state["replay"].items()})
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:
             raise CheckpointError(f"{source}: checkpoint does not fit this agent: {exc}") from None
+
+
+class RunFiles:
+    """A run's folder: metrics.csv, checkpoint.pt, greedy.csv and the TensorBoard events, the same whether the run
+    trains alone (train()) or as a population member.
+
+    init_from: start from another run's networks (a simulation checkpoint on the robot) with this run's own
+    episode counter, ε and replay; ignored when resuming this run's checkpoint.
+    greedy: evaluation rounds every run.greedy_every episodes, into greedy.csv.
+    With run.tensorboard, each episode's scalars also go to an event file in out_dir."""
+
+    def __init__(
+        self,
+        trainer: Trainer,
+        out_dir: Path,
+        resume: bool = False,
+        init_from: Path | None = None,
+        greedy: GreedyEvaluation | None = None,
+    ):
+        self.trainer, self.out_dir, self.greedy = trainer, out_dir, greedy
+        self.resume, self.init_from = resume, init_from
+        self.checkpoint = out_dir / "checkpoint.pt"
+        self.csv, self.greedy_csv = out_dir / "metrics.csv", out_dir / "greedy.csv"
+        self.scalars: ScalarLog | None = None
+        self.started = 0.0
+
+    def open(self) -> None:
+        """Resume (or initialise) the trainer from its files and rewrite them to where it stands."""
+        trainer = self.trainer
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        if self.resume and self.checkpoint.exists():
+            trainer.load_state_dict(load_checkpoint(self.checkpoint), str(self.checkpoint), resume=True)
+            if self.greedy is not None:
+                self.greedy.resume(self.greedy_csv, trainer.episode)
+        elif self.init_from is not None:
+            trainer.load_state_dict(load_checkpoint(self.init_from), str(self.init_from), resume=False)
+        write_metrics_csv(trainer.metrics, self.csv)
+        if self.greedy is not None:
+            self.greedy.write(self.greedy_csv)
+        self.started = time.monotonic()
+        self.scalars = ScalarLog(self.out_dir, trainer.episode) if trainer.config.run.tensorboard else None
+
+    @property
+    def finished(self) -> bool:
+        return self.trainer.episode >= self.trainer.config.run.episodes
+
+    def record(self, m: EpisodeMetrics, wall_seconds: float) -> None:
+        """An episode's row and scalars, then the evaluation round and the checkpoint it is due."""
+        append_metrics_row(m, self.csv)
+        if self.scalars is not None:
+            self.scalars.episode(m, wall_seconds)
+        if self.greedy is not None and self.greedy.due(m.episode):
+            self.greedy.play(self.trainer.agent, m.episode)
+            self.greedy.write(self.greedy_csv)
+        every = self.trainer.config.run.checkpoint_every
+        if every and m.episode % every == 0:
+            self.save()
+
+    def save(self) -> None:
+        save_checkpoint(self.trainer.state_dict(self.trainer.config.run.save_replay), self.checkpoint)
+
+    def close_scalars(self) -> None:
+        if self.scalars is not None:
+            self.scalars.close()
+            self.scalars = None
+
+    def close(self) -> None:
+        """The final checkpoint; the wall time adds up over every call (a paused run is resumed by calling again)."""
+        self.close_scalars()
+        self.save()
+        self.trainer.wall_time += time.monotonic() - self.started
 
 
 def train(
@@ -289,51 +385,22 @@ def train(
     init_from: Path | None = None,
     greedy: GreedyEvaluation | None = None,
 ) -> list[EpisodeMetrics]:
-    """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested.
-
-    init_from: start from another run's networks (a simulation checkpoint on the robot) with this run's own
-    episode counter, ε and replay; ignored when resuming this run's checkpoint.
-    greedy: evaluation rounds every run.greedy_every episodes, into greedy.csv.
-    With run.tensorboard, each episode's scalars also go to an event file in out_dir."""
-    cfg = trainer.config.run
-    out_dir.mkdir(parents=True, exist_ok=True)
-    ckpt, csv_path, greedy_path = out_dir / "checkpoint.pt", out_dir / "metrics.csv", out_dir / "greedy.csv"
-    if resume and ckpt.exists():
-        trainer.load_state_dict(load_checkpoint(ckpt), str(ckpt), resume=True)
-        if greedy is not None:
-            greedy.resume(greedy_path, trainer.episode)
-    elif init_from is not None:
-        trainer.load_state_dict(load_checkpoint(init_from), str(init_from), resume=False)
-    write_metrics_csv(trainer.metrics, csv_path)
-    if greedy is not None:
-        greedy.write(greedy_path)
-    started = time.monotonic()
-    scalars = ScalarLog(out_dir, trainer.episode) if cfg.tensorboard else None
-
-    def save() -> None:
-        save_checkpoint(trainer.state_dict(cfg.save_replay), ckpt)
-
+    """Train to config.run.episodes; checkpoint every N episodes, at the end and when a stop is requested (RunFiles
+    says what else is written)."""
+    files = RunFiles(trainer, out_dir, resume, init_from, greedy)
+    files.open()
     try:
-        while trainer.episode < cfg.episodes:
+        while not files.finished:
             began = time.monotonic()
             m = trainer.run_episode()
             if m is None:  # stop requested: the unfinished episode is dropped, what it learned is kept
                 break
-            append_metrics_row(m, csv_path)
-            if scalars is not None:
-                scalars.episode(m, time.monotonic() - began)
+            files.record(m, time.monotonic() - began)
             if on_episode:
                 on_episode(m)
-            if greedy is not None and greedy.due(m.episode):
-                greedy.play(trainer.agent, m.episode)
-                greedy.write(greedy_path)
-            if cfg.checkpoint_every and m.episode % cfg.checkpoint_every == 0:
-                save()
             if trainer.stop_requested or trainer.pause_requested:
                 break
     finally:
-        if scalars is not None:
-            scalars.close()
-    save()
-    trainer.wall_time += time.monotonic() - started  # over every call: a paused run is resumed by calling again
+        files.close_scalars()
+    files.close()
     return trainer.metrics

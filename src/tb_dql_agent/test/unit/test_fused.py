@@ -39,9 +39,8 @@ def test_fused_update_equals_autograd(changes):
     plain = DQNAgent(dataclasses.replace(config, fused=False), 364, 5, seed=3)
     assert fused.fused is not None and plain.fused is None
     rng_a, rng_b = np.random.default_rng(0), np.random.default_rng(0)
-    torch.manual_seed(11)
     losses_a = [fused.update(*_batch(rng_a)) for _ in range(10)]
-    torch.manual_seed(11)  # the dropout masks come from torch's generator in both paths
+    # the dropout masks come from each agent's own generator, seeded alike, in both paths
     losses_b = [plain.update(*_batch(rng_b)) for _ in range(10)]
     np.testing.assert_allclose(losses_a, losses_b, rtol=1e-5)
     for a, b in zip(fused.q.parameters(), plain.q.parameters(), strict=True):
@@ -73,9 +72,8 @@ def test_checkpoint_written_by_one_path_resumes_in_the_other():
     buffer.seek(0)
     plain.load_state_dict(torch.load(buffer, weights_only=True))
     batch = _batch(rng)
-    torch.manual_seed(2)
+    plain.dropout_rng.bit_generator.state = fused.dropout_rng.bit_generator.state  # the trainer's checkpoint has it
     a = fused.update(*batch)
-    torch.manual_seed(2)
     b = plain.update(*batch)
     assert np.isclose(a, b, rtol=1e-5)
     for x, y in zip(fused.q.parameters(), plain.q.parameters(), strict=True):

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Population training throughput with Fig. 4's settings (arena_4x4, the default config; 3 methods × 5 seeds):
+the runs as populations over P processes, then one agent alone, in one session on this machine. Agent env-steps/s
+are summed over the members (each step has its update once 64 transitions are stored)."""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy loads: the processes are the parallelism
+
+import argparse
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from tb_dql_agent.config import METHODS, default_config_path, load_config
+
+RUN = {"tensorboard": False, "checkpoint_every": 0}
+
+
+def trainers(runs: list[tuple[str, int]], episodes: int):
+    from tb_bringup.train import build
+    from tb_stage_sim.config import SimConfig
+
+    configs = [
+        load_config(
+            default_config_path(), {"run": {"seed": s, "episodes": episodes, **RUN}, "exploration": {"method": m}}
+        )
+        for m, s in runs
+    ]
+    return [build(c, SimConfig()) for c in configs]
+
+
+def population(runs: list[tuple[str, int]], episodes: int) -> tuple[int, float]:
+    from tb_dql_agent.population import train_population
+    from tb_dql_agent.trainer import RunFiles
+
+    with tempfile.TemporaryDirectory() as out:
+        files = [RunFiles(t, Path(out) / str(k)) for k, t in enumerate(trainers(runs, episodes))]
+        started = time.perf_counter()
+        train_population(files)
+        return sum(f.trainer.env_steps for f in files), time.perf_counter() - started
+
+
+def alone(run: tuple[str, int], episodes: int) -> tuple[int, float]:
+    from tb_dql_agent.trainer import train
+
+    (trainer,) = trainers([run], episodes)
+    with tempfile.TemporaryDirectory() as out:
+        started = time.perf_counter()
+        train(trainer, Path(out))
+        return trainer.env_steps, time.perf_counter() - started
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--processes", type=int, default=2)
+    p.add_argument("--episodes", type=int, default=60, help="per run")
+    args = p.parse_args()
+    runs = [(m, s) for s in range(args.seeds) for m in METHODS]
+    size = -(-len(runs) // args.processes)
+    groups = [runs[i : i + size] for i in range(0, len(runs), size)]
+    started = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.processes) as pool:
+        results = list(pool.map(population, groups, [args.episodes] * len(groups)))
+    wall = time.perf_counter() - started
+    steps = sum(s for s, _ in results)
+    for g, (s, t) in zip(groups, results, strict=True):
+        print(f"population of {len(g)}: {s} agent steps in {t:.1f} s ({s / t:.0f}/s)")
+    one_steps, one_wall = alone(runs[0], args.episodes)
+    print(f"one agent alone: {one_steps} steps in {one_wall:.1f} s")
+    print(
+        f"members={len(runs)} processes={args.processes} population_agent_steps_per_s={steps / wall:.0f} "
+        f"one_agent_steps_per_s={one_steps / one_wall:.0f} "
+        f"per_core_speedup={steps / wall / args.processes / (one_steps / one_wall):.2f}"
+    )
+
+
+if __name__ == "__main__":
+    main()
