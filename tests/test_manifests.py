@@ -32,6 +32,7 @@ ROSDEP_KEYS = {
     "pytest": "python3-pytest",
     "PIL": "python3-pil",
     "tensorboard": "python3-tensorboard-pip",
+    "ray": "python3-ray-pip",
 }
 # Part of a declared package rather than a package of its own.
 PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin"}

@@ -31,6 +31,7 @@
   <exec_depend>python3-lz4</exec_depend>
   <exec_depend>python3-torch</exec_depend>
   <exec_depend>python3-pil</exec_depend>
+  <exec_depend>python3-ray-pip</exec_depend>
   <test_depend>diagnostic_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>

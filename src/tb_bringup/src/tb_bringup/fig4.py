@@ -13,11 +13,11 @@ import json
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
+from tb_bringup import sweep
 from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig4_variants import Variant, load_variants
 from tb_bringup.results import (
@@ -136,7 +136,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=818)
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local processes")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes at once (a local Ray's CPUs)")
+    p.add_argument(
+        "--backend", default="local", help="local: processes on this machine; ray: Ray tasks (tb_bringup.sweep)"
+    )
+    p.add_argument("--address", help="ray: HOST:PORT of a running cluster (default: a local Ray in this process)")
     p.add_argument(
         "--population",
         default="auto",
@@ -189,6 +193,7 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.out)
         protocol = {"variant": variant.name, "noise": variant.noise, "train": variant.train, "config": args.config}
         population = population_size(args.population)
+        sweep.check_executor(args.backend, args.address)
         runs = [(m, s) for s in range(args.seeds) for m in args.methods]
         todo = (
             []
@@ -196,18 +201,26 @@ def main(argv: list[str] | None = None) -> int:
             else [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
         )
         batches = groups(todo, args.jobs, population)
-        # what the populations running at once can come to hold, before any is built
-        at_once = [r for g in batches[: args.jobs] for r in g]
+        # what the populations running at once here can come to hold, before any is built (on a cluster each
+        # population checks its own node's memory as it starts)
+        at_once = [] if args.address else [r for g in batches[: args.jobs] for r in g]
         check_memory([variant.config(args.config, run_overrides(m, s, args.episodes)) for m, s in at_once])
+        if batches:
+            sweep.claim_folder(out)
         check_protocol(out, protocol)
     except ConfigError as exc:
         print(f"fig4: {exc}", file=sys.stderr)
         return 2
-    if batches:
-        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-            futures = [pool.submit(run_group, args.config, variant, g, args.episodes, str(out)) for g in batches]
-            for f in as_completed(futures):
-                print(f.result(), flush=True)
+    tasks = [
+        sweep.Task(run_group, (args.config, variant, g, args.episodes, str(out)), ", ".join(f"{m}_s{s}" for m, s in g))
+        for g in batches
+    ]
+    try:
+        for line in sweep.run(tasks, args.backend, args.jobs, args.address):
+            print(line, flush=True)
+    except RuntimeError as exc:
+        print(f"fig4: {exc}", file=sys.stderr)
+        return 1
     by_method: dict = {}
     greedy: dict = {}
     for m, s in runs:

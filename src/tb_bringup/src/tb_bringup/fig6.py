@@ -18,22 +18,25 @@ DIR/fig6_summary.json; finished runs are left alone.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
-from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 import yaml
 
+from tb_bringup import sweep
 from tb_bringup.analyze import plot_fig6
 from tb_bringup.assist_env import arbiter_params
 from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_one
 from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
 from tb_bringup.results import markdown_table
+from tb_common.config import ConfigError
 from tb_common.paths import share
 from tb_dql_agent.config import METHODS
 from tb_stage_sim.config import noise_profiles
@@ -89,16 +92,28 @@ def build_map_inprocess(out: Path, noise: str, seed: int = 0) -> Path:
     return base.with_suffix(".yaml")
 
 
+def _die_with_parent() -> None:
+    """In the child: SIGTERM when the process that started it dies (a sweep's worker killed: its graph goes too)."""
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
 def roslaunch(args: list[str], port: int, log: Path, timeout: float) -> int:
-    """One roslaunch with its own master on `port` (runs in parallel never share a graph)."""
+    """One roslaunch with its own master on `port` and its own ROS_HOME (runs in parallel never share a graph)."""
     env = {
         **os.environ,
         "ROS_MASTER_URI": f"http://127.0.0.1:{port}",
+        "ROS_HOME": str(log.parent / "ros_home"),
         "ROS_LOG_DIR": str(log.parent / "ros_log"),
     }
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "w") as f:
-        proc = subprocess.Popen(["roslaunch", "-p", str(port), *args], stdout=f, stderr=subprocess.STDOUT, env=env)
+        proc = subprocess.Popen(
+            ["roslaunch", "-p", str(port), *args],
+            stdout=f,
+            stderr=subprocess.STDOUT,
+            env=env,
+            preexec_fn=_die_with_parent,
+        )
         try:
             return proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -249,6 +264,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--map", help="an existing map YAML for --map-source saved (default: build OUT/map/maze.yaml)")
     p.add_argument("--noise", default="stress", choices=noise_profiles())
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes, or whole ROS graphs)")
+    p.add_argument(
+        "--executor", default="local", help="local: this machine; ray: Ray tasks (tb_bringup.sweep), local or --address"
+    )
+    p.add_argument("--address", help="ray: HOST:PORT of a running cluster (default: a local Ray in this process)")
     p.add_argument("--port", type=int, default=11411, help="graph: first ROS master port; job k uses port + k")
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
@@ -292,16 +311,6 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def run_all(args: argparse.Namespace, out: Path) -> Path | None:
-    map_yaml = None
-    if args.map_source == "saved":
-        map_yaml = (
-            Path(args.map).resolve()
-            if args.map
-            else build_map_inprocess(out, args.noise)
-            if args.backend == "inprocess"
-            else build_map_graph(out, args.noise, args.port, 0, 600.0)
-        )
-        print(f"fig6: map {map_yaml}", flush=True)
     runs = [(arm, s) for s in range(args.seeds) for arm in args.arms]
     todo = [(arm, s) for arm, s in runs if episodes_done(run_dir(out, arm, s)) < args.episodes]
     if args.backend == "inprocess" and args.eval_episodes > 0:
@@ -313,21 +322,33 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
             and (run_dir(out, arm, s) / "run.json").exists()
             and not all((run_dir(out, arm, s) / name).exists() for name in EVALUATIONS)
         ]
-    futures: list[Future[str]] = []
+    if todo:  # runs to add: the folder must be of this version's format
+        sweep.claim_folder(out)
+    map_yaml = None
+    if args.map_source == "saved":
+        map_yaml = (
+            Path(args.map).resolve()
+            if args.map
+            else build_map_inprocess(out, args.noise)
+            if args.backend == "inprocess"
+            else build_map_graph(out, args.noise, args.port, 0, 600.0)
+        )
+        print(f"fig6: map {map_yaml}", flush=True)
     if args.backend == "graph":
         ports = iter(range(args.port, args.port + len(todo) + 1))
-        with ThreadPoolExecutor(max_workers=args.jobs) as threads:
-            futures = [threads.submit(run_graph, args, arm, s, map_yaml, next(ports)) for arm, s in todo]
-            for f in as_completed(futures):
-                print(f.result(), flush=True)
+        tasks = [
+            sweep.Task(run_graph, (args, arm, s, map_yaml, next(ports)), f"{arm} seed {s}", threads=True)
+            for arm, s in todo
+        ]
     else:
-        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-            futures = [
-                pool.submit(run_inprocess, inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s))
-                for arm, s in todo
-            ]
-            for f in as_completed(futures):
-                print(f.result(), flush=True)
+        tasks = [
+            sweep.Task(
+                run_inprocess, (inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s)), f"{arm} seed {s}"
+            )
+            for arm, s in todo
+        ]
+    for line in sweep.run(tasks, args.executor, args.jobs, args.address):
+        print(line, flush=True)
     return map_yaml
 
 
@@ -336,9 +357,17 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out).resolve()
     args.out = str(out)
     map_yaml = None
+    try:
+        sweep.check_executor(args.executor, args.address)
+    except ConfigError as exc:
+        print(f"fig6: {exc}", file=sys.stderr)
+        return 2
     if not args.plot_only:
         try:
             map_yaml = run_all(args, out)
+        except ConfigError as exc:
+            print(f"fig6: {exc}", file=sys.stderr)
+            return 2
         except RuntimeError as exc:
             print(f"fig6: {exc}", file=sys.stderr)
             return 2

@@ -1,0 +1,124 @@
+"""Sweeps on Ray (tb_bringup.sweep): a local Ray inside the process, a worker killed mid-run, every run's metrics
+exactly once; and the one-line refusals."""
+
+import csv
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from tb_bringup import fig4, fig6, sweep
+from tb_bringup.fig4_variants import load_variants
+from tb_common.config import ConfigError
+
+# The replay memory in the checkpoints: a resumed run then continues exactly as an uninterrupted one
+TRAIN = (
+    "task: {max_steps: 60}\nlearner: {replay_capacity: 5000, target_update: 50}\n"
+    "run: {checkpoint_every: 2, save_replay: true}\n"
+)
+
+
+def episodes(path: Path) -> list[int]:
+    with open(path, newline="") as f:
+        return [int(r["episode"]) for r in csv.DictReader(f)]
+
+
+def worker_writing_into(folder: Path) -> int | None:
+    """The process holding a file open in `folder` (a run's TensorBoard event file stays open while it trains)."""
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        if int(pid) == os.getpid():
+            continue
+        try:
+            links = [os.readlink(f"/proc/{pid}/fd/{fd}") for fd in os.listdir(f"/proc/{pid}/fd")]
+        except OSError:
+            continue
+        if any(link.startswith(str(folder) + "/") for link in links):
+            return int(pid)
+    return None
+
+
+def test_a_ray_sweep_survives_a_killed_worker_with_every_runs_metrics_once(tmp_path):
+    config = tmp_path / "train.yaml"
+    config.write_text(TRAIN)
+    variant = load_variants(None, str(config)).get("noise_free")
+    out = tmp_path / "sweep"
+    out.mkdir()
+    runs = [("static", 0), ("dynamic", 0), ("scenario", 0)]
+    n = 40
+    tasks = [sweep.Task(fig4.run_group, (str(config), variant, [r], n, str(out)), f"{r[0]}_s{r[1]}") for r in runs]
+    graph = ["--backend", "graph", "--map-source", "world", "--noise", "gazebo", "--arms", "dql", "--seeds", "1"]
+    graph += ["--episodes", "2", "--eval-episodes", "0", "--out", str(out / "fig6"), "--port", "12951"]
+    graph += ["--overrides", "{task: {max_steps: 60}, learner: {replay_capacity: 5000}}"]
+    graph_args = fig6.parse_args(graph)
+    tasks.append(sweep.Task(fig6.run_graph, (graph_args, "dql", 0, None, 12951), "graph dql seed 0", threads=True))
+    lines: list[str] = []
+    failed: list[BaseException] = []
+
+    def run_sweep() -> None:
+        try:
+            lines.extend(sweep.run(tasks, "ray", jobs=2))
+        except BaseException as exc:  # reported by the assertion below
+            failed.append(exc)
+
+    thread = threading.Thread(target=run_sweep)
+    thread.start()
+    victim = out / "static_s0"
+    killed = None
+    deadline = time.monotonic() + 600
+    while killed is None and thread.is_alive() and time.monotonic() < deadline:
+        done = episodes(victim / "metrics.csv") if (victim / "metrics.csv").exists() else []
+        if (victim / "checkpoint.pt").exists() and 2 <= len(done) < n - 10:
+            killed = worker_writing_into(victim)
+            if killed is not None:
+                os.kill(killed, signal.SIGKILL)
+        time.sleep(0.2)
+    thread.join(timeout=900)
+    assert not failed, failed
+    assert killed is not None, "the run ended before a worker could be killed"
+    assert len(lines) == 4, lines
+    for method, seed in runs:  # the killed run resumed from its checkpoint: each episode once
+        assert episodes(out / f"{method}_s{seed}" / "metrics.csv") == list(range(1, n + 1))
+    assert episodes(out / "fig6" / "dql" / "seed_0" / "metrics.csv") == [1, 2]
+    # what the killed run wrote is what it writes uninterrupted
+    fig4.run_group(str(config), variant, [("static", 0)], n, str(tmp_path / "straight"))
+    straight = (tmp_path / "straight" / "static_s0" / "metrics.csv").read_text()
+    assert (victim / "metrics.csv").read_text() == straight
+
+
+@pytest.mark.parametrize(
+    "executor,address,message",
+    [
+        ("slurm", None, r"--backend 'slurm': expected one of \('local', 'ray'\)"),
+        ("ray", "127.0.0.1:1", r"--address 127.0.0.1:1: no Ray cluster answers within 5 s"),
+        ("ray", "headnode", r"--address 'headnode': expected HOST:PORT"),
+        ("local", "127.0.0.1:6379", r"--address 127.0.0.1:6379: only with the ray backend"),
+    ],
+)
+def test_bad_executors_and_addresses_are_refused(executor, address, message):
+    with pytest.raises(ConfigError, match=message):
+        sweep.check_executor(executor, address)
+
+
+def test_the_runners_refuse_them_in_one_line_before_anything_starts(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert fig4.main(["--backend", "slurm", "--out", str(out), "--seeds", "1", "--episodes", "1"]) == 2
+    assert fig6.main(["--executor", "ray", "--address", "127.0.0.1:1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "slurm" in err[0] and "127.0.0.1:1" in err[1]
+    assert not out.exists()
+
+
+def test_a_folder_of_another_sweep_format_is_refused(tmp_path):
+    old = tmp_path / "old"
+    (old / "static_s0").mkdir(parents=True)  # runs, and no sweep.json: written before the format was recorded
+    with pytest.raises(ConfigError, match=r"incompatible version \(sweep format 1, this version writes 2\)"):
+        sweep.claim_folder(old)
+    new = tmp_path / "new"
+    sweep.claim_folder(new)
+    sweep.claim_folder(new)  # ours again: fine
+    (new / "sweep.json").write_text('{"format": 7}\n')
+    with pytest.raises(ConfigError, match=r"sweep format 7"):
+        sweep.claim_folder(new)
