@@ -12,8 +12,6 @@ from tb_dql_agent import fused
 from tb_dql_agent.config import LearnerConfig
 from tb_dql_agent.network import QNetwork, lecun_uniform_
 
-DROPOUT_STREAM = 0x64726F70  # the dropout generator's second seed word: a stream no integer seed of the run reuses
-
 
 class DQNAgent:
     def __init__(self, config: LearnerConfig, obs_dim: int, n_actions: int, seed: int = 0):
@@ -33,9 +31,11 @@ class DQNAgent:
         self.updates = 0
         self.last_max_q = math.nan
         self._obs = torch.zeros(1, obs_dim)
-        # Dropout masks from a generator of the agent's own (both update paths), not torch's global one: many agents
-        # in one process (a population) keep independent streams.
-        self.dropout_rng = np.random.default_rng([seed, DROPOUT_STREAM])
+        # Dropout masks from a generator of the agent's own (both update paths), not torch's global one, so that many
+        # agents in one process (a population) keep independent streams. It starts where the global generator stands
+        # after the initialisation above, which drew every mask before: a run's numbers are the ones it had then.
+        self.dropout_generator = torch.Generator()
+        self.dropout_generator.set_state(torch.get_rng_state())
         # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
         self.fused = (
             fused.FusedUpdate(
@@ -43,7 +43,7 @@ class DQNAgent:
                 self.target,
                 self.optimizer,
                 fused.UpdateRule.of(self.optimizer, config.gamma, config.loss, config.double_dqn, config.robotis),
-                self.dropout_rng,
+                self.dropout_generator,
             )
             if config.fused and fused.supports(self.q, self.optimizer)
             else None
@@ -115,7 +115,7 @@ class DQNAgent:
         if keep >= 1.0:
             return None
         out = np.empty((rows, self.config.hidden), dtype=np.float32)
-        return torch.from_numpy(fused.dropout_masks([self.dropout_rng], out[None], keep)[0])
+        return torch.from_numpy(fused.dropout_masks([self.dropout_generator], out[None], keep)[0])
 
     def count_update(self) -> None:
         """After each update (a population counts its members' batched updates here): the periodic target sync."""

@@ -54,15 +54,14 @@ def views(network: QNetwork) -> list[np.ndarray]:
     return [p.detach().numpy() for p in parameters(network)]
 
 
-def dropout_masks(rngs: Sequence[np.random.Generator], out: np.ndarray, keep: float) -> np.ndarray:
-    """Fill out[k] from rngs[k] with an inverted-dropout mask, 1 / keep with probability keep and 0 otherwise:
-    floor(u + keep) for u uniform in [0, 1). numpy's generator draws it in a fifth of the time of torch's
-    bernoulli_; each network's mask comes from its own generator only."""
-    for rng, member in zip(rngs, out, strict=True):
-        rng.random(out=member, dtype=np.float32)
-    out += np.float32(keep)
-    np.floor(out, out=out)
-    out *= np.float32(1.0 / keep)
+def dropout_masks(generators: Sequence[torch.Generator], out: np.ndarray, keep: float) -> np.ndarray:
+    """Fill out[k] from generators[k] with an inverted-dropout mask, 1 / keep with probability keep and 0 otherwise,
+    drawn as torch's CPU dropout draws it (bernoulli_(keep) on the activations' shape): a run keeps the random
+    stream, and the numbers, it had when torch's global generator drew its masks."""
+    masks = torch.from_numpy(out)
+    for generator, member in zip(generators, masks, strict=True):
+        member.bernoulli_(keep, generator=generator)
+    out /= np.float32(keep)
     return out
 
 
@@ -220,8 +219,9 @@ def td_update(
         absolute = np.abs(error)
         losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=member_axes)
         g = np.clip(error, -1.0, 1.0) / np.float32(n)
-    else:
-        losses = (error * error).sum(axis=member_axes) / np.float32(n)
+    else:  # each member's squared error as one BLAS dot, as for a run alone
+        flat = error.reshape(error.shape[0], -1)
+        losses = np.array([float(e @ e) / n for e in flat])
         g = error * np.float32(2.0 / n)
     if rule.all_outputs:
         dq = g
@@ -247,15 +247,17 @@ def td_update(
 
 
 def _rmsprop(rule: UpdateRule, p: np.ndarray, square: np.ndarray, grad: np.ndarray, tmp: np.ndarray) -> None:
-    """torch.optim.RMSprop's step (no momentum, not centred), over every parameter of every network at once."""
-    square *= np.float32(rule.alpha)
-    np.multiply(grad, grad, out=tmp)
-    tmp *= np.float32(1.0 - rule.alpha)
+    """torch.optim.RMSprop's step (no momentum, not centred), over every parameter of every network at once:
+    square = α·square + ((1 − α)·g)·g, p −= (lr·g) / (√square + ε), rounded in that order (grad is overwritten)."""
+    alpha = np.float32(rule.alpha)
+    square *= alpha
+    np.multiply(grad, np.float32(1.0) - alpha, out=tmp)  # 1 − α in float32, as torch.optim has it
+    tmp *= grad
     square += tmp
     np.sqrt(square, out=tmp)
     tmp += np.float32(rule.eps)
+    grad *= np.float32(rule.lr)
     np.divide(grad, tmp, out=tmp)
-    tmp *= np.float32(rule.lr)
     p -= tmp
 
 
@@ -268,11 +270,11 @@ class FusedUpdate:
         target: QNetwork,
         optimizer: torch.optim.RMSprop,
         rule: UpdateRule,
-        dropout_rng: np.random.Generator,
+        dropout_generator: torch.Generator,
     ):
         self.q, self.target, self.optimizer, self.rule = q, target, optimizer, rule
         self.keep = 1.0 - q.dropout.p
-        self.dropout_rng = dropout_rng
+        self.dropout_generator = dropout_generator
         self._mask: np.ndarray | None = None
         self._scratch = Scratch()
         self.refresh()
@@ -300,7 +302,7 @@ class FusedUpdate:
         shape = (rows, self.q_layers[2].shape[0])
         if self._mask is None or self._mask.shape != shape:
             self._mask = np.empty(shape, dtype=np.float32)
-        return dropout_masks([self.dropout_rng], self._mask[None], self.keep)[0]
+        return dropout_masks([self.dropout_generator], self._mask[None], self.keep)[0]
 
     def __call__(
         self,

@@ -106,7 +106,7 @@ class Population:
         shape = (len(members), rows, self.networks.layout.shapes[2][0])
         if self._masks is None or self._masks.shape != shape:
             self._masks = np.empty(shape, dtype=np.float32)
-        return fused.dropout_masks([self.agents[k].dropout_rng for k in members], self._masks, self.keep)
+        return fused.dropout_masks([self.agents[k].dropout_generator for k in members], self._masks, self.keep)
 
     def _batch(self, n: int) -> Batch:
         """The stacked batch of n members (obs, action, reward, next_obs, done), allocated once per n."""

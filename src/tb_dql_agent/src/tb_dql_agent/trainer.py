@@ -142,7 +142,7 @@ class Trainer:
         was_assisted = False
         assigned = 1
         episode_return = 0.0
-        loss_sum, updates = 0.0, 0
+        loss_sum, updates = torch.zeros(()), 0
         max_q_sum, greedy_steps = 0.0, 0
         continues = False
         while True:
@@ -233,7 +233,7 @@ class Trainer:
             goal_rate_trend=summary.goal_rate_trend,
             decision=decision,
             episode_return=episode_return,
-            loss=loss_sum / updates if updates else math.nan,
+            loss=float(loss_sum) / updates if updates else math.nan,
             total_goals=self.total_goals,
             env_steps=self.env_steps,
             method=cfg.exploration.method,
@@ -257,7 +257,7 @@ class Trainer:
             "metrics": [asdict(m) for m in self.metrics],
             "rng": self.rng.bit_generator.state,
             "replay_rng": self.replay.rng.bit_generator.state,
-            "dropout_rng": self.agent.dropout_rng.bit_generator.state,
+            "torch_rng": self.agent.dropout_generator.get_state(),  # the dropout masks' stream
             "env": self.env.state_dict(),
             # the next goal is drawn away from the last one (goal_min_separation): a resumed run needs it
             "goal": None if self.task.goal is None else list(self.task.goal),
@@ -295,8 +295,7 @@ class Trainer:
             self.goal_rate.restore([(m.goals, m.goals + 1) for m in self.metrics])
             self.rng.bit_generator.state = state["rng"]
             self.replay.rng.bit_generator.state = state["replay_rng"]
-            if "dropout_rng" in state:  # a checkpoint from before the agent had its own dropout stream has none
-                self.agent.dropout_rng.bit_generator.state = state["dropout_rng"]
+            self.agent.dropout_generator.set_state(state["torch_rng"])
             self.env.load_state_dict(state["env"])
             if state.get("goal") is not None:
                 self.task.goal = (float(state["goal"][0]), float(state["goal"][1]))

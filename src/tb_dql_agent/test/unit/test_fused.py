@@ -72,7 +72,7 @@ def test_checkpoint_written_by_one_path_resumes_in_the_other():
     buffer.seek(0)
     plain.load_state_dict(torch.load(buffer, weights_only=True))
     batch = _batch(rng)
-    plain.dropout_rng.bit_generator.state = fused.dropout_rng.bit_generator.state  # the trainer's checkpoint has it
+    plain.dropout_generator.set_state(fused.dropout_generator.get_state())  # the trainer's checkpoint has it
     a = fused.update(*batch)
     b = plain.update(*batch)
     assert np.isclose(a, b, rtol=1e-5)
