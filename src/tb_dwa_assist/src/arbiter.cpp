@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace tb_dwa_assist {
 
@@ -253,6 +254,15 @@ DriveHomeOutcome DriveHome::judge(const DriveHomeStep& step, const AssistControl
       !assist.reachable({step.pose->x, step.pose->y}, target_))
     return DriveHomeOutcome::kNoPath;
   return outcome;
+}
+
+std::string DriveHome::failureText(DriveHomeOutcome outcome) const {
+  char text[200];
+  const Pose2D from = start_.value_or(Pose2D{NAN, NAN, NAN});
+  std::snprintf(text, sizeof text,
+                "drive home to (%.2f, %.2f) failed (%s) from (%.2f, %.2f, %.2f rad), %.2f m left, %s", target_.x,
+                target_.y, outcomeName(outcome), from.x, from.y, from.yaw, status_.remaining, controller_.c_str());
+  return text;
 }
 
 }  // namespace tb_dwa_assist

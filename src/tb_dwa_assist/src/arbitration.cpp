@@ -102,6 +102,13 @@ DriveHome Arbitration::startDriveHome(Point target, double tolerance, double tim
 }
 
 DriveHomeDecision Arbitration::driveHomeStep(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in) {
+  home.observe(step.pose);
+  DriveHomeDecision out = driveHomeDecision(home, step, in);
+  if (out.outcome == DriveHomeOutcome::kContinue) home.drove(out.decision.reason);
+  return out;
+}
+
+DriveHomeDecision Arbitration::driveHomeDecision(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in) {
   DriveHomeDecision out;
   out.decision.controller = Controller::kDriveHome;
   out.decision.closest = closestReturn(in.scan);

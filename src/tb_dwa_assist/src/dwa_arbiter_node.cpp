@@ -185,7 +185,6 @@ class Arbiter {
 
   // --- drive home ------------------------------------------------------------------------------------------------
   void driveHome(const tb_msgs::DriveHomeGoalConstPtr& goal) {
-    const tb::Point target{goal->target.x, goal->target.y};
     driving_home_ = true;
     struct Done {
       std::atomic<bool>& flag;
@@ -193,22 +192,18 @@ class Arbiter {
     } done{driving_home_};
     std::unique_lock<std::mutex> lock(mutex_);
     const ros::Time start = sensors_.clockNow();
-    tb::DriveHome home = core_.startDriveHome(target, goal->tolerance, goal->timeout);
+    tb::DriveHome home = core_.startDriveHome({goal->target.x, goal->target.y}, goal->tolerance, goal->timeout);
     time_jumped_ = false;
     // Decide on a scan taken after the goal arrived: the last one may predate a teleport or the DQN's last step (the
     // pose at its stamp would say "home" when the robot is elsewhere). In lockstep a stop command is what makes the
     // simulator publish the next one.
     tb_msgs::ArbiterState state;
-    tb::Decision waiting{tb::Controller::kDriveHome, "waiting for a scan after the goal", {}, 0.0, std::nullopt};
     const ros::Time before = sensors_.scanStamp();
-    publish(waiting, state);
+    publish({tb::Controller::kDriveHome, "waiting for a scan after the goal", {}, 0.0, std::nullopt}, state);
     // lockstep: the last command was answered by a scan (the simulator is stepping)
     bool answered = sensors_.waitForScanAfter(lock, before) || !p_.sync_to_clock;
     lock.unlock();
     tb::DriveClock drive_clock(start.toSec(), wallNow());
-    tb_msgs::DriveHomeResult result;
-    bool started = false;             // result.start holds the first pose known
-    std::string controller = "none";  // what drove the last command
     while (ros::ok()) {
       std::string why;
       const std::optional<tb::Pose2D> pose = poseAtScan(&why);
@@ -218,20 +213,16 @@ class Arbiter {
       const tb::DriveClock::Elapsed t = drive_clock.step(in.now, wallNow(), in.hold.has_value());
       const tb::DriveHomeDecision d =
           core_.driveHomeStep(home, {pose, !in.stale, action_->isPreemptRequested(), time_jumped_, t.sim, t.wall}, in);
-      result.distance = home.status().remaining;
-      if (pose && !started) {
-        result.start = tb::pose2D(*pose);
-        started = true;
-      }
       state = tb_msgs::ArbiterState();
       publish(d.decision, state, pose);  // a stop once the drive ends
       if (d.outcome != tb::DriveHomeOutcome::kContinue) {
-        result.last_scan = used_scan_;
+        const tb_msgs::DriveHomeResult result = tb::driveHomeResult(d.outcome, home, used_scan_);
         lock.unlock();
-        finish(d.outcome, target, controller, result);
-        return;
+        if (d.outcome == tb::DriveHomeOutcome::kPreempted) return action_->setPreempted(result);
+        if (result.success) return action_->setSucceeded(result);
+        ROS_WARN("dwa_arbiter: %s", home.failureText(d.outcome).c_str());
+        return action_->setAborted(result, result.outcome);
       }
-      controller = d.decision.reason;
       if (in.stale || in.hold) {
         // In lockstep every stop is answered at once: without a pause the wait would spend the home timeout
         // (sim time) in a moment of wall time, before the missing node is back.
@@ -241,25 +232,12 @@ class Arbiter {
       }
       tb_msgs::DriveHomeFeedback fb;
       fb.distance = home.status().remaining;
-      fb.controller = controller;
+      fb.controller = home.controller();
       action_->publishFeedback(fb);
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
       answered = sensors_.waitForScanAfter(lock, used_scan_) || !p_.sync_to_clock;
       lock.unlock();
     }
-  }
-
-  void finish(tb::DriveHomeOutcome outcome, const tb::Point& target, const std::string& controller,
-              tb_msgs::DriveHomeResult& result) {
-    result.success = outcome == tb::DriveHomeOutcome::kReached;
-    result.outcome = tb::outcomeConstant(outcome);
-    result.controller = controller;
-    if (outcome == tb::DriveHomeOutcome::kPreempted) return action_->setPreempted(result);
-    if (result.success) return action_->setSucceeded(result);
-    ROS_WARN("dwa_arbiter: drive home to (%.2f, %.2f) failed (%s) from (%.2f, %.2f, %.2f rad), %.2f m left, %s",
-             target.x, target.y, result.outcome.c_str(), result.start.x, result.start.y, result.start.theta,
-             result.distance, controller.c_str());
-    action_->setAborted(result, result.outcome);
   }
 
   ros::NodeHandle nh_;

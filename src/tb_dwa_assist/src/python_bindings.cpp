@@ -285,7 +285,30 @@ PYBIND11_MODULE(_core, m) {
           py::arg("elapsed_wall") = 0.0,
           "'' while the drive goes on, else its outcome (reached, timeout, no_sensors, no_path, ...), as the node's "
           "drive_home action judges each step; `elapsed` in s of sim time since the goal arrived.")
-      .def_property_readonly("remaining", [](const tb::DriveHome& h) { return h.status().remaining; });
+      .def_property_readonly("remaining", [](const tb::DriveHome& h) { return h.status().remaining; })
+      .def_property_readonly(
+          "start",
+          [](const tb::DriveHome& h) -> std::optional<std::tuple<double, double, double>> {
+            if (!h.start()) return std::nullopt;
+            return std::make_tuple(h.start()->x, h.start()->y, h.start()->yaw);
+          },
+          "The first pose known since the goal arrived (None before), as the result reports it.")
+      .def_property_readonly(
+          "controller", [](const tb::DriveHome& h) { return h.controller(); },
+          "What drove the last command ('none' before any), as the result reports it.")
+      .def(
+          "failure_text",
+          [](const tb::DriveHome& h, const std::string& outcome) {
+            for (auto o :
+                 {tb::DriveHomeOutcome::kReached, tb::DriveHomeOutcome::kPreempted, tb::DriveHomeOutcome::kTimeJump,
+                  tb::DriveHomeOutcome::kNoSensors, tb::DriveHomeOutcome::kTimeout, tb::DriveHomeOutcome::kNoPath})
+              if (outcome == tb::outcomeName(o)) return h.failureText(o);
+            throw py::value_error(
+                "outcome: expected one of reached, preempted, time_jump, no_sensors, timeout, "
+                "no_path, got '" +
+                outcome + "'");
+          },
+          py::arg("outcome"), "The arbiter's log line for a drive home that ended with `outcome`.");
 
   py::class_<tb::Arbitration>(m, "Arbitration")
       .def(py::init<const tb::ArbiterParams&>(), py::arg("params"),

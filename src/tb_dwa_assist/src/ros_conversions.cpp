@@ -146,6 +146,17 @@ std::string outcomeConstant(DriveHomeOutcome o) {
   return "";
 }
 
+tb_msgs::DriveHomeResult driveHomeResult(DriveHomeOutcome outcome, const DriveHome& home, const ros::Time& last_scan) {
+  tb_msgs::DriveHomeResult result;
+  result.success = outcome == DriveHomeOutcome::kReached;
+  result.outcome = outcomeConstant(outcome);
+  result.controller = home.controller();
+  result.distance = home.status().remaining;
+  if (home.start()) result.start = pose2D(*home.start());
+  result.last_scan = last_scan;
+  return result;
+}
+
 tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& r, double horizon) {
   tb_msgs::DwaCandidates msg;
   msg.start.x = pose.x;

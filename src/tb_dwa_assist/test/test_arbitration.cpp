@@ -120,6 +120,37 @@ TEST(Arbitration, ADriveHomeStepCommandsUntilTheOutcomeThenStops) {
   EXPECT_FALSE(there.decision.assist.has_value());
 }
 
+TEST(Arbitration, ADriveHomeKeepsItsStartAndWhatDroveLastForTheResult) {
+  Arbitration a{ArbiterParams{}};
+  const WallScan open = wallAhead(3.4);
+  DriveHome home = a.startDriveHome({1.0, 0.0}, 0.0, 60.0);
+  EXPECT_FALSE(home.start().has_value());
+  EXPECT_EQ(home.controller(), "none");
+  DriveHomeStep step;  // the pose not known yet: no start
+  a.driveHomeStep(home, step, sensing(open.view()));
+  EXPECT_FALSE(home.start().has_value());
+  step.pose = Pose2D{0.2, -0.1, 0.5};
+  step.fresh = true;
+  a.driveHomeStep(home, step, sensing(open.view(), *step.pose));
+  ASSERT_TRUE(home.start().has_value());
+  EXPECT_EQ(home.controller(), "drive_home");
+  ArbiterInput stale = sensing(open.view(), *step.pose);
+  stale.stale = "no /odom";
+  step.fresh = false;
+  step.pose = Pose2D{0.3, 0.0, 0.0};
+  a.driveHomeStep(home, step, stale);
+  EXPECT_EQ(home.controller(), "no /odom");
+  // The drive that ends keeps what drove the command before it, and the first pose.
+  step.fresh = true;
+  step.elapsed = 61.0;
+  const DriveHomeDecision late = a.driveHomeStep(home, step, sensing(open.view(), *step.pose));
+  EXPECT_EQ(late.outcome, DriveHomeOutcome::kTimeout);
+  EXPECT_EQ(home.controller(), "no /odom");
+  EXPECT_DOUBLE_EQ(home.start()->x, 0.2);
+  EXPECT_EQ(home.failureText(late.outcome),
+            "drive home to (1.00, 0.00) failed (timeout) from (0.20, -0.10, 0.50 rad), 0.70 m left, no /odom");
+}
+
 TEST(Arbitration, ControllerNamesFollowTheMessagesConstants) {
   EXPECT_STREQ(controllerName(Controller::kDqn), "dqn");
   EXPECT_STREQ(controllerName(Controller::kStop), "stop");

@@ -11,6 +11,7 @@ success one still step through the arbiter, otherwise the simulator's reset (a t
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -32,6 +33,8 @@ from tb_stage_sim.config import SimConfig
 from tb_stage_sim.raster import rasterize
 from tb_stage_sim.simulator import Simulator
 from tb_stage_sim.world import World
+
+log = logging.getLogger(__name__)
 
 
 def arbiter_params(takeover_distance: float | None = None, overrides: dict | None = None) -> dwa.ArbiterParams:
@@ -292,18 +295,18 @@ class AssistEnv:
     def _drive_home(self) -> tuple[str, str, Pose, int, int]:
         """The drive_home action: (outcome, what drove its last command, start pose, steps, contacts)."""
         start_ns = self.sim.time_ns  # the goal arrives at the clock of the episode's last scan
-        start = self._arbiter_pose()
         home = self.arbiter.start_drive_home(self.home.target)  # tolerance and timeout 0: the parameters'
         contacts = int(self._drive(0.0, 0.0))  # a stop, so the drive decides on a scan taken after the goal arrived
-        steps, controller = 1, "none"
+        steps = 1
         while True:
             elapsed = ros_seconds(self.sim.time_ns - start_ns)
             outcome, d = self.arbiter.drive_home_step(home, elapsed=elapsed, **self._inputs())
             contacts += self._drive(d["v"], d["w"])  # once it has ended, the action's stop
             steps += 1
             if outcome:
-                return outcome, controller, start, steps, contacts
-            controller = d["reason"]
+                if outcome != "reached":
+                    log.warning("%s", home.failure_text(outcome))
+                return outcome, home.controller, home.start, steps, contacts  # the pose is known at every step
 
     def set_goal(self, goal: tuple[float, float]) -> None:
         if self.poses.agent_frame == "odom":

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "tb_dwa_assist/astar.hpp"
@@ -166,11 +168,23 @@ class DriveHome {
   // The status of the last step judged.
   const DriveHomeStatus& status() const { return status_; }
   Point target() const { return target_; }
+  // What the result reports: the first pose known since the goal arrived, and what drove the last command ("none"
+  // before any). Arbitration::driveHomeStep keeps them.
+  const std::optional<Pose2D>& start() const { return start_; }
+  const std::string& controller() const { return controller_; }
+  void observe(const std::optional<Pose2D>& pose) {
+    if (pose && !start_) start_ = pose;
+  }
+  void drove(std::string controller) { controller_ = std::move(controller); }
+  // "drive home to (x, y) failed (outcome) from (x, y, yaw rad), d m left, controller": a failure as the logs give it.
+  std::string failureText(DriveHomeOutcome outcome) const;
 
  private:
   Point target_;
   DriveHomeLimits limits_;
   DriveHomeStatus status_;
+  std::optional<Pose2D> start_;
+  std::string controller_ = "none";
   double fresh_at_ = 0.0;  // s (wall, since the goal arrived) when the sensors were last usable
 };
 

@@ -61,6 +61,7 @@ class Arbitration {
   // One step of it: its outcome on `step`, and while it goes on, the command (the DWA's with usable sensors, a stop
   // with the stale reason otherwise). Time inputs are the step's; `in.stale` is what makes `step.fresh` false. While
   // held the drive is neither judged nor driven (the caller leaves the held time out of `step`'s elapsed times).
+  // `home` keeps the start pose and what drove for the result.
   DriveHomeDecision driveHomeStep(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in);
 
   const ArbiterParams& params() const { return params_; }
@@ -71,6 +72,7 @@ class Arbitration {
 
  private:
   AssistCommand assistCommand(const ArbiterInput& in, Point target, bool has_goal, bool drive_home);
+  DriveHomeDecision driveHomeDecision(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in);
 
   ArbiterParams params_;
   Takeover takeover_;

@@ -10,6 +10,7 @@
 #include <ros/node_handle.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tb_msgs/ArbiterState.h>
+#include <tb_msgs/DriveHomeAction.h>
 #include <tb_msgs/DwaCandidates.h>
 
 #include <cstdint>
@@ -43,6 +44,9 @@ void fillState(tb_msgs::ArbiterState& state, const Decision& decision, const Arb
 
 // The action's outcome constants, so a caller can compare with tb_msgs::DriveHomeResult::REACHED and the rest.
 std::string outcomeConstant(DriveHomeOutcome outcome);
+
+// The result of a drive home that ended with `outcome` on the scan stamped `last_scan`.
+tb_msgs::DriveHomeResult driveHomeResult(DriveHomeOutcome outcome, const DriveHome& home, const ros::Time& last_scan);
 
 // Every scored arc with its terms, planned from `pose` toward `target` over `horizon` s (header left to the caller).
 // The decision as the arbiter's /diagnostics status (rqt_robot_monitor): OK while the DQN or the DWA drive, WARN

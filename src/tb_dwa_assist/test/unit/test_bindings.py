@@ -175,6 +175,11 @@ def test_arbitration_drives_home_step_by_step():
     assert outcome == "" and (d["reason"], d["v"], d["w"]) == ("no /scan", 0.0, 0.0)
     outcome, d = a.drive_home_step(home, elapsed=1.4, **sensing(3.4, pose=(2.5, 1.0, math.pi)))
     assert outcome == "no_path" and (d["v"], d["w"]) == (0.0, 0.0)
+    # what the action's result reports: the first pose, what drove the last command, the node's log line
+    assert home.start == (1.0, 1.0, math.pi) and home.controller == "no /scan"
+    assert home.failure_text(outcome).startswith("drive home to (0.50, 1.00) failed (no_path) from (1.00, 1.00, 3.14")
+    with pytest.raises(ValueError, match="outcome: expected one of reached, .* got 'lost'"):
+        home.failure_text("lost")
     outcome, _ = a.drive_home_step(home, elapsed=2.0, **sensing(3.4, pose=(0.55, 1.0, math.pi)))
     assert outcome == "reached"
     with pytest.raises(ValueError, match="elapsed: expected a finite"):
