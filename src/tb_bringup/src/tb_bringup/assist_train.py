@@ -24,7 +24,7 @@ from tb_dql_agent.checkpoint import load_checkpoint
 from tb_dql_agent.config import TrainConfig, default_config_path, load_config
 from tb_dql_agent.goals import WorldGoalSampler
 from tb_dql_agent.metrics import write_metrics_csv
-from tb_dql_agent.trainer import Trainer, train
+from tb_dql_agent.trainer import RunFiles, Trainer
 from tb_slam.config import SlamConfig, slam_config
 from tb_slam.mapio import load_map
 from tb_stage_sim.config import SimConfig, noise_profile
@@ -153,30 +153,45 @@ def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
     return steps, time.monotonic() - started
 
 
-def run_one(run: AssistRun, out: Path) -> dict:
-    """Train, then evaluate greedily; returns the run's wall times and step counts."""
+def run_group(runs: list[tuple[AssistRun, Path]]) -> list[dict]:
+    """Train these runs as one population (tb_dql_agent.population: each run's own simulator, arbiter and replay,
+    the learners' updates batched; every member's numbers are the ones it gives alone), then evaluate each greedily.
+    Returns each run's wall times and step counts; the training wall is the population's."""
     import time
 
     import numba
 
-    # One run is one process on one core: `--jobs` runs side by side would otherwise oversubscribe the cores with
-    # the filter's parallel kernels (10x slower updates on 2 cores).
+    from tb_dql_agent.population import train_population
+
+    # One population is one process on one core: `--jobs` of them side by side would otherwise oversubscribe the
+    # cores with the filter's parallel kernels (10x slower updates on 2 cores).
     numba.set_num_threads(1)
-    out.mkdir(parents=True, exist_ok=True)
-    trainer = build(run)
+    files = []
+    for run, out in runs:
+        out.mkdir(parents=True, exist_ok=True)
+        files.append(RunFiles(build(run), out))
     started = time.monotonic()
-    metrics = train(trainer, out)
+    train_population(files)
     train_wall = time.monotonic() - started
-    env = trainer.env
-    assert isinstance(env, AssistEnv)
-    write_records(env, out)
-    evaluated, eval_wall = evaluate(run, out)
-    info = {
-        "train_wall": train_wall,
-        "eval_wall": eval_wall,
-        "train_steps": sum(m.steps for m in metrics),
-        "sim_steps": env.sim_steps,
-        "eval_sim_steps": evaluated,
-    }
-    (out / "run.json").write_text(json.dumps({"run": asdict(run), **info}, indent=1) + "\n")
-    return info
+    infos = []
+    for (run, out), f in zip(runs, files, strict=True):
+        env = f.trainer.env
+        assert isinstance(env, AssistEnv)
+        write_records(env, out)
+        evaluated, eval_wall = evaluate(run, out)
+        info = {
+            "train_wall": train_wall,
+            "population": len(runs),
+            "eval_wall": eval_wall,
+            "train_steps": sum(m.steps for m in f.trainer.metrics),
+            "sim_steps": env.sim_steps,
+            "eval_sim_steps": evaluated,
+        }
+        (out / "run.json").write_text(json.dumps({"run": asdict(run), **info}, indent=1) + "\n")
+        infos.append(info)
+    return infos
+
+
+def run_one(run: AssistRun, out: Path) -> dict:
+    """Train, then evaluate greedily (a population of one); returns the run's wall times and step counts."""
+    return run_group([(run, out)])[0]

@@ -63,27 +63,6 @@ def run_group(config_path: str, variant: Variant, runs: list[tuple[str, int]], e
     return f"{names}: {steps} steps in {time.monotonic() - started:.0f} s"
 
 
-def groups(runs: list[tuple[str, int]], jobs: int, population: int | None) -> list[list[tuple[str, int]]]:
-    """Runs split into populations of `population` members (None: as evenly as the jobs allow)."""
-    if not runs:
-        return []
-    size = population or -(-len(runs) // jobs)
-    return [runs[i : i + size] for i in range(0, len(runs), size)]
-
-
-def population_size(text: str) -> int | None:
-    """--population: a positive integer, or 'auto'."""
-    if text == "auto":
-        return None
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise ConfigError(f"--population: expected a positive integer or 'auto', got {text!r}")
-    return value
-
-
 def _complete(path: Path, episodes: int) -> bool:
     """A finished run is left alone, so the command can be run again to finish what an interruption left."""
     try:
@@ -192,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
         variant = resolve(args)
         out = Path(args.out)
         protocol = {"variant": variant.name, "noise": variant.noise, "train": variant.train, "config": args.config}
-        population = population_size(args.population)
+        population = sweep.population_size(args.population)
         sweep.check_executor(args.backend, args.address)
         runs = [(m, s) for s in range(args.seeds) for m in args.methods]
         todo = (
@@ -200,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.plot_only
             else [(m, s) for m, s in runs if not _complete(out / f"{m}_s{s}" / "metrics.csv", args.episodes)]
         )
-        batches = groups(todo, args.jobs, population)
+        batches = sweep.groups(todo, args.jobs, population)
         # what the populations running at once here can come to hold, before any is built (on a cluster each
         # population checks its own node's memory as it starts)
         at_once = [] if args.address else [r for g in batches[: args.jobs] for r in g]

@@ -10,8 +10,9 @@ run's final checkpoint is evaluated greedily (ε 0, arbiter off). `--map-source 
 localization with the world's raster and ground-truth map -> odom.
 
 Backends: `inprocess` runs tb_bringup.assist_env (the simulator, tb_slam and tb_dwa_core in one deterministic
-process per run: the same seed gives the same numbers); `graph` runs assist.launch (every part a real node, its own
-ROS master per run). Both write DIR/<arm>/seed_<k>/ (metrics.csv, resets.json, checkpoint.pt, eval.csv) and
+loop per run: the same seed gives the same numbers), the runs of a job trained as one population (their learners'
+updates batched, each run's numbers the ones it gives alone); `graph` runs assist.launch (every part a real node,
+its own ROS master per run). Both write DIR/<arm>/seed_<k>/ (metrics.csv, resets.json, checkpoint.pt, eval.csv) and
 DIR/fig6_summary.json; finished runs are left alone.
 """
 
@@ -32,7 +33,7 @@ import yaml
 from tb_bringup import sweep
 from tb_bringup.analyze import plot_fig6
 from tb_bringup.assist_env import arbiter_params
-from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_one
+from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_group
 from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
 from tb_bringup.results import markdown_table
@@ -198,15 +199,27 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
     )
 
 
-def run_inprocess(run: AssistRun, arm: str, out: Path) -> str:
-    if episodes_done(out) >= run.episodes and (out / "run.json").exists():
-        steps, wall = evaluate(run, out)
-        return f"{ARMS[arm]} seed {run.seed}: greedy evaluations only, {wall:.0f} s ({steps} simulator steps)"
-    info = run_one(run, out)
-    return (
-        f"{ARMS[arm]} seed {run.seed}: {run.episodes} episodes in {info['train_wall']:.0f} s "
-        f"({info['sim_steps']} simulator steps), greedy evaluation {info['eval_wall']:.0f} s"
-    )
+def run_inprocess(runs: list[tuple[AssistRun, str, Path]]) -> str:
+    """These runs in this process: the unfinished ones trained as one population, then every greedy evaluation not
+    written yet (a finished run from before it was added gets just that)."""
+    lines, train = [], []
+    for run, arm, out in runs:
+        if episodes_done(out) >= run.episodes and (out / "run.json").exists():
+            steps, wall = evaluate(run, out)
+            lines.append(
+                f"{ARMS[arm]} seed {run.seed}: greedy evaluations only, {wall:.0f} s ({steps} simulator steps)"
+            )
+        else:
+            train.append((run, arm, out))
+    if train:
+        infos = run_group([(run, out) for run, _, out in train])
+        for (run, arm, _), info in zip(train, infos, strict=True):
+            lines.append(
+                f"{ARMS[arm]} seed {run.seed}: {run.episodes} episodes in {info['train_wall']:.0f} s "
+                f"({info['sim_steps']} simulator steps; a population of {info['population']}), greedy evaluation "
+                f"{info['eval_wall']:.0f} s"
+            )
+    return "\n".join(lines)
 
 
 # --- the table -------------------------------------------------------------------------------------------------
@@ -268,6 +281,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--executor", default="local", help="local: this machine; ray: Ray tasks (tb_bringup.sweep), local or --address"
     )
     p.add_argument("--address", help="ray: HOST:PORT of a running cluster (default: a local Ray in this process)")
+    p.add_argument(
+        "--population",
+        default="auto",
+        help="in-process: runs per process, trained as one population (default auto: the runs spread over --jobs; "
+        "1: one run per process)",
+    )
     p.add_argument("--port", type=int, default=11411, help="graph: first ROS master port; job k uses port + k")
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
@@ -305,6 +324,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                 raise yaml.YAMLError("not a mapping")
         except yaml.YAMLError as exc:
             p.error(f"--{option.replace('_', '-')}: expected a YAML mapping, got {text!r} ({exc})")
+    try:
+        args.population = sweep.population_size(args.population)
+    except ConfigError as exc:
+        p.error(str(exc))
     if args.backend == "graph" and yaml.safe_load(args.dwa_overrides):
         p.error("--dwa-overrides: only with --backend inprocess (the graph's arbiter reads config/dwa.yaml)")
     return args
@@ -341,11 +364,10 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
             for arm, s in todo
         ]
     else:
+        runs_in = [(inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s)) for arm, s in todo]
         tasks = [
-            sweep.Task(
-                run_inprocess, (inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s)), f"{arm} seed {s}"
-            )
-            for arm, s in todo
+            sweep.Task(run_inprocess, (group,), ", ".join(f"{arm} seed {run.seed}" for run, arm, _ in group))
+            for group in sweep.groups(runs_in, args.jobs, args.population)
         ]
     for line in sweep.run(tasks, args.executor, args.jobs, args.address):
         print(line, flush=True)

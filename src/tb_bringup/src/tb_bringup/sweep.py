@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from tb_common.config import ConfigError
 
@@ -22,6 +22,7 @@ EXECUTORS = ("local", "ray")
 FORMAT = 2  # of a sweep folder's files; 1: the folders written before sweep.json recorded it
 ADDRESS_TIMEOUT = 5.0  # s for a Ray address to accept a connection
 RETRIES = 3  # runs of a task again after its worker died
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,27 @@ class Task:
     name: str
     threads: bool = False  # a graph run: waits on its own roslaunch, so a local thread (not a process) runs it
     env: dict[str, str] = field(default_factory=dict)
+
+
+def groups(runs: list[T], jobs: int, population: int | None) -> list[list[T]]:
+    """Runs split into populations of `population` members (None: as evenly as the jobs allow)."""
+    if not runs:
+        return []
+    size = population or -(-len(runs) // jobs)
+    return [runs[i : i + size] for i in range(0, len(runs), size)]
+
+
+def population_size(text: str) -> int | None:
+    """--population: a positive integer, or 'auto'."""
+    if text == "auto":
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise ConfigError(f"--population: expected a positive integer or 'auto', got {text!r}")
+    return value
 
 
 def claim_folder(out: Path) -> None:
@@ -104,7 +126,10 @@ def _run_ray(tasks: Sequence[Task], jobs: int, address: str | None) -> Iterator[
         # A local Ray gets --jobs CPUs; a cluster has its own
         ray.init(address=address, **options) if address else ray.init(num_cpus=jobs, **options)
     try:
-        remote = ray.remote(num_cpus=1, max_retries=RETRIES)(_run)
+        # One BLAS thread in every worker, as in the local processes (the runners start with it): the products'
+        # rounding follows the thread count, so a run's numbers would otherwise depend on the node it landed on.
+        one_thread = {"env_vars": {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}}
+        remote = ray.remote(num_cpus=1, max_retries=RETRIES, runtime_env=one_thread)(_run)
         refs = {remote.remote(t): t for t in tasks}
         while refs:
             done, _ = ray.wait(list(refs), num_returns=1)

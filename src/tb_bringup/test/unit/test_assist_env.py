@@ -5,6 +5,7 @@ import csv
 import json
 import math
 from dataclasses import asdict
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -199,3 +200,26 @@ def test_a_takeover_lookahead_reaches_the_assisted_arms_arbiter_and_a_bad_one_is
     assert exc.value.code == 2 and "--takeover-lookahead: expected seconds in [0, 2], got -1.0" in (
         capsys.readouterr().err
     )
+
+
+def test_fig6_runs_trained_as_a_population_write_what_they_write_alone(tmp_path, capsys):
+    args = ["--backend", "inprocess", "--noise", "gazebo", "--seeds", "2", "--episodes", "3", "--eval-episodes", "1"]
+    args += ["--map-source", "world", "--jobs", "1"]
+    args += ["--overrides", "{task: {max_steps: 40}, learner: {replay_capacity: 5000, batch_size: 16}}"]
+    assert fig6_main([*args, "--population", "auto", "--out", str(tmp_path / "together")]) == 0
+    assert "a population of 4" in capsys.readouterr().out
+    assert fig6_main([*args, "--population", "1", "--out", str(tmp_path / "alone")]) == 0
+    assert "a population of 1" in capsys.readouterr().out
+    names = ("metrics.csv", "assist.csv", "drive_home_failures.json", "eval.csv", "eval_assisted.csv")
+    for arm in ("dql_dwa", "dql"):
+        for seed in (0, 1):
+            run = Path(arm) / f"seed_{seed}"
+            for name in names:
+                together, alone = tmp_path / "together" / run / name, tmp_path / "alone" / run / name
+                assert together.read_bytes() == alone.read_bytes(), f"{run / name} differs"
+    learned = rows(tmp_path / "together" / "dql_dwa" / "seed_0" / "metrics.csv")
+    assert any(r["loss"] not in ("", "nan") for r in learned)  # the members did learn
+    with pytest.raises(SystemExit) as exit_:
+        fig6_main([*args, "--population", "0", "--out", str(tmp_path / "none")])
+    assert exit_.value.code == 2
+    assert "--population: expected a positive integer or 'auto', got '0'" in capsys.readouterr().err

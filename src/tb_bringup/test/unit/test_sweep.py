@@ -4,6 +4,8 @@ exactly once; and the one-line refusals."""
 import csv
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -82,8 +84,16 @@ def test_a_ray_sweep_survives_a_killed_worker_with_every_runs_metrics_once(tmp_p
     for method, seed in runs:  # the killed run resumed from its checkpoint: each episode once
         assert episodes(out / f"{method}_s{seed}" / "metrics.csv") == list(range(1, n + 1))
     assert episodes(out / "fig6" / "dql" / "seed_0" / "metrics.csv") == [1, 2]
-    # what the killed run wrote is what it writes uninterrupted
-    fig4.run_group(str(config), variant, [("static", 0)], n, str(tmp_path / "straight"))
+    # what the killed run wrote is what it writes uninterrupted, in a process with one BLAS thread as the sweep's
+    # workers have (the products' rounding follows the thread count)
+    straight_run = (
+        "import sys; from tb_bringup import fig4; from tb_bringup.fig4_variants import load_variants; "
+        "fig4.run_group(sys.argv[1], load_variants(None, sys.argv[1]).get('noise_free'), [('static', 0)], "
+        "int(sys.argv[2]), sys.argv[3])"
+    )
+    one_thread = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    argv = [sys.executable, "-c", straight_run, str(config), str(n), str(tmp_path / "straight")]
+    subprocess.run(argv, env=one_thread, check=True)
     straight = (tmp_path / "straight" / "static_s0" / "metrics.csv").read_text()
     assert (victim / "metrics.csv").read_text() == straight
 
