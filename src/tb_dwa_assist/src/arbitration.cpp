@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace tb_dwa_assist {
 
@@ -43,6 +44,20 @@ Arbitration::Arbitration(const ArbiterParams& params)
 void Arbitration::setGoal(Point goal) {
   goal_ = goal;
   assist_.resetPath();
+}
+
+ArbitrationState Arbitration::state() const {
+  return {takeover_.state(), goal_, dwa_steps_, dqn_steps_, assist_.replanCounter()};
+}
+
+void Arbitration::restore(const ArbitrationState& state) {
+  if (state.replan_counter < 0) throw std::invalid_argument("arbitration state: replan_counter must be >= 0");
+  takeover_.restore(state.takeover);
+  goal_ = state.goal;
+  dwa_steps_ = state.dwa_steps;
+  dqn_steps_ = state.dqn_steps;
+  assist_.restoreReplanCounter(state.replan_counter);
+  assist_.reset();
 }
 
 void Arbitration::restart() {

@@ -124,6 +124,54 @@ void putAssist(py::dict& d, const tb::AssistCommand& out) {
 }
 
 // A decision as a dict: {controller, reason, v, w, closest}, and the DWA side's keys when it ran.
+// An Arbitration's carry-over state as a plain dict (a checkpoint's), and back; a missing key or a wrong type is a
+// ValueError naming it.
+constexpr const char* kStateKeys[] = {"in_charge", "takeover_steps", "clear_scans", "takeovers",
+                                      "goal",      "dwa_steps",      "dqn_steps",   "replan_counter"};
+
+py::dict stateDict(const tb::ArbitrationState& s) {
+  py::dict d;
+  d["in_charge"] = s.takeover.in_charge;
+  d["takeover_steps"] = s.takeover.steps;
+  d["clear_scans"] = s.takeover.clear;
+  d["takeovers"] = s.takeover.takeovers;
+  d["goal"] = s.goal ? py::object(py::make_tuple(s.goal->x, s.goal->y)) : py::object(py::none());
+  d["dwa_steps"] = s.dwa_steps;
+  d["dqn_steps"] = s.dqn_steps;
+  d["replan_counter"] = s.replan_counter;
+  return d;
+}
+
+tb::ArbitrationState stateOf(const py::dict& d) {
+  for (const char* key : kStateKeys)
+    if (!d.contains(key)) bad(std::string("arbiter state: missing '") + key + "'");
+  auto count = [&](const char* key) {
+    try {
+      const long long v = d[key].cast<long long>();
+      if (v < 0) bad(std::string("arbiter state: '") + key + "' must be >= 0, got " + std::to_string(v));
+      return v;
+    } catch (const py::cast_error&) {
+      bad(std::string("arbiter state: '") + key + "' must be an integer");
+    }
+  };
+  tb::ArbitrationState s;
+  s.takeover.in_charge = py::bool_(d["in_charge"]);
+  s.takeover.steps = static_cast<int>(count("takeover_steps"));
+  s.takeover.clear = static_cast<int>(count("clear_scans"));
+  s.takeover.takeovers = static_cast<std::uint32_t>(count("takeovers"));
+  if (!d["goal"].is_none()) {
+    try {
+      s.goal = point("arbiter state: 'goal'", d["goal"].cast<std::tuple<double, double>>());
+    } catch (const py::cast_error&) {
+      bad("arbiter state: 'goal' must be None or (x, y)");
+    }
+  }
+  s.dwa_steps = static_cast<std::uint32_t>(count("dwa_steps"));
+  s.dqn_steps = static_cast<std::uint32_t>(count("dqn_steps"));
+  s.replan_counter = static_cast<int>(count("replan_counter"));
+  return s;
+}
+
 py::dict decisionDict(const tb::Decision& decision) {
   py::dict d;
   if (decision.assist) putAssist(d, *decision.assist);
@@ -324,6 +372,13 @@ PYBIND11_MODULE(_core, m) {
           "set_goal", [](tb::Arbitration& a, std::tuple<double, double> goal) { a.setGoal(point("goal", goal)); },
           py::arg("goal"), "The episode's goal, map frame (as /goal).")
       .def("restart", &tb::Arbitration::restart)
+      .def(
+          "state", [](const tb::Arbitration& a) { return stateDict(a.state()); },
+          "What carries over from one episode into the next (takeover rule, goal, counters, replanning cadence): "
+          "taken between an episode's end and its drive home, it is all the state there is.")
+      .def(
+          "restore", [](tb::Arbitration& a, const py::dict& state) { a.restore(stateOf(state)); }, py::arg("state"),
+          "Set a fresh Arbitration to a state() (a checkpoint's); ValueError naming a missing or bad key.")
       .def(
           "decide",
           [](tb::Arbitration& a, std::optional<std::tuple<double, double, double>> robot,

@@ -51,4 +51,12 @@ void Takeover::reset() {
   steps_ = clear_ = 0;
 }
 
+void Takeover::restore(const State& s) {
+  if (s.steps < 0 || s.clear < 0) throw std::invalid_argument("takeover state: steps and clear must be >= 0");
+  in_charge_ = s.in_charge;
+  steps_ = s.steps;
+  clear_ = s.clear;
+  takeovers_ = s.takeovers;
+}
+
 }  // namespace tb_dwa_assist

@@ -182,3 +182,35 @@ TEST(Arbitration, WithALookaheadTheDwaTakesOverBeforeTheDqnsStepEndsWithinTheDis
   EXPECT_NE(taken.reason.find("the DQN's command would bring it there"), std::string::npos) << taken.reason;
   EXPECT_EQ(ahead.takeover().takeovers(), 1u);
 }
+
+TEST(Arbitration, AStateTakenBetweenEpisodesContinuesAsTheUninterruptedRun) {
+  Arbitration a{ArbiterParams{}};
+  a.setGoal({2.0, 0.0});
+  const WallScan near = wallAhead(0.16), far = wallAhead(0.6);
+  for (int i = 0; i < 3; ++i) a.decide(sensing(near.view(), {0.0, 0.0, 0.0}, 0.2 * i), kForward);
+  a.decide(sensing(far.view(), {0.0, 0.0, 0.0}, 0.6), kForward);  // one clear scan: still the DWA's (2 needed)
+  const ArbitrationState saved = a.state();
+  EXPECT_TRUE(saved.takeover.in_charge);
+  EXPECT_EQ(saved.takeover.clear, 1);
+  EXPECT_EQ(saved.dwa_steps, 4u);
+  Arbitration b{ArbiterParams{}};
+  b.restore(saved);
+  for (Arbitration* x : {&a, &b}) x->startDriveHome({0.0, 0.0}, 0.0, 0.0);
+  for (int i = 0; i < 4; ++i) {
+    const WallScan& scan = i % 2 ? near : far;
+    const Decision da = a.decide(sensing(scan.view(), {0.0, 0.0, 0.0}, 1.0 + 0.2 * i), kForward);
+    const Decision db = b.decide(sensing(scan.view(), {0.0, 0.0, 0.0}, 1.0 + 0.2 * i), kForward);
+    EXPECT_EQ(da.controller, db.controller) << i;
+    EXPECT_EQ(da.reason, db.reason) << i;
+    EXPECT_EQ(da.cmd.v, db.cmd.v) << i;
+    EXPECT_EQ(da.cmd.w, db.cmd.w) << i;
+  }
+  const ArbitrationState sa = a.state(), sb = b.state();
+  EXPECT_EQ(sa.takeover.takeovers, sb.takeover.takeovers);
+  EXPECT_EQ(sa.dwa_steps, sb.dwa_steps);
+  EXPECT_EQ(sa.dqn_steps, sb.dqn_steps);
+  EXPECT_EQ(sa.replan_counter, sb.replan_counter);
+  ArbitrationState bad = saved;
+  bad.replan_counter = -1;
+  EXPECT_THROW(b.restore(bad), std::invalid_argument);
+}

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -135,10 +135,11 @@ class LocalizedPose:
             self.map_to_odom = tuple(float(v) for v in self.slam.map_to_odom())  # type: ignore[assignment]
 
     def state_dict(self) -> dict:
-        return {"rng": self.slam.rng.bit_generator.state}
+        return {"slam": self.slam.state_dict(), "map_to_odom": list(self.map_to_odom)}
 
     def load_state_dict(self, state: dict) -> None:
-        self.slam.rng.bit_generator.state = state["rng"]
+        self.slam.load_state_dict(state["slam"])
+        self.map_to_odom = tuple(float(v) for v in state["map_to_odom"])  # type: ignore[assignment]
 
 
 class TruePose:
@@ -315,9 +316,23 @@ class AssistEnv:
         self.arbiter.set_goal((float(goal[0]), float(goal[1])))  # the node replans on every /goal
 
     def state_dict(self) -> dict:
-        return {"rng": self.sim.rng.bit_generator.state, "time_ns": self.sim.time_ns, "pose": self.poses.state_dict()}
+        """Where the run stands between episodes (trainer checkpoints are taken there): the simulator with the robot
+        where the episode left it, the localization, the arbiter's carry-over state and the reset records. Continued
+        from it, a run gives the numbers of the uninterrupted one (the next drive home starts from that pose)."""
+        return {
+            "sim": self.sim.state_dict(),
+            "pose": self.poses.state_dict(),
+            "arbiter": self.arbiter.state(),
+            "records": [asdict(r) for r in self.records],
+            "sim_steps": self.sim_steps,
+        }
 
     def load_state_dict(self, state: dict) -> None:
-        self.sim.rng.bit_generator.state = state["rng"]
-        self.sim.time_ns = int(state["time_ns"])
-        self.poses.load_state_dict(state.get("pose", {}))
+        missing = [k for k in ("sim", "pose", "arbiter", "records", "sim_steps") if k not in state]
+        if missing:
+            raise ValueError(f"AssistEnv state: missing {missing} (a checkpoint of another environment?)")
+        self.sim.load_state_dict(state["sim"])
+        self.poses.load_state_dict(state["pose"])
+        self.arbiter.restore(state["arbiter"])
+        self.records = [ResetRecord(**r) for r in state["records"]]
+        self.sim_steps = int(state["sim_steps"])  # the next reset observes again (a scan here would draw noise)

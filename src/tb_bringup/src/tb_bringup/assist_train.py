@@ -63,6 +63,8 @@ def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
     """tb_dql_agent's train.yaml with what agent.launch sets from assist.launch's arguments."""
     over: dict = {k: dict(v) for k, v in (run.overrides or {}).items()}
     over.setdefault("run", {}).update({"seed": run.seed, "episodes": episodes or run.episodes, "world": run.world})
+    # a run killed midway continues from its checkpoint exactly only with the replay in it (57 MB at 77 episodes)
+    over["run"].setdefault("save_replay", True)
     over.setdefault("exploration", {})["method"] = run.method
     return load_config(default_config_path(), over)
 
@@ -156,6 +158,7 @@ def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
 def run_group(runs: list[tuple[AssistRun, Path]]) -> list[dict]:
     """Train these runs as one population (tb_dql_agent.population: each run's own simulator, arbiter and replay,
     the learners' updates batched; every member's numbers are the ones it gives alone), then evaluate each greedily.
+    A run with a checkpoint continues from it (a sweep killed midway), as it would have gone on uninterrupted.
     Returns each run's wall times and step counts; the training wall is the population's."""
     import time
 
@@ -169,7 +172,7 @@ def run_group(runs: list[tuple[AssistRun, Path]]) -> list[dict]:
     files = []
     for run, out in runs:
         out.mkdir(parents=True, exist_ok=True)
-        files.append(RunFiles(build(run), out))
+        files.append(RunFiles(build(run), out, resume=True))
     started = time.monotonic()
     train_population(files)
     train_wall = time.monotonic() - started

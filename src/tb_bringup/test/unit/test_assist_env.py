@@ -223,3 +223,38 @@ def test_fig6_runs_trained_as_a_population_write_what_they_write_alone(tmp_path,
         fig6_main([*args, "--population", "0", "--out", str(tmp_path / "none")])
     assert exit_.value.code == 2
     assert "--population: expected a positive integer or 'auto', got '0'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("noise,localization", [("gazebo", "ground_truth"), ("lds01", "perfect"), ("lds01", "saved")])
+def test_an_assisted_run_continued_from_its_checkpoint_equals_the_uninterrupted_one(
+    tmp_path, maze, noise, localization
+):
+    from tb_bringup.assist_train import run_group
+    from tb_dql_agent.population import train_population
+    from tb_dql_agent.trainer import RunFiles
+    from tb_slam.mapio import save_map
+
+    map_yaml = ""
+    if localization == "saved":
+        grid, (ox, oy) = rasterize(maze, 0.05)
+        map_yaml = str(
+            save_map(tmp_path / "maze", grid / 100.0, GridSpec(ox, oy, 0.05, grid.shape[1], grid.shape[0]))[0]
+        )
+        localization = "saved_map"
+    over = {**SHORT, "run": {"checkpoint_every": 2}}
+    run = AssistRun(3, 5, noise=noise, localization=localization, map_yaml=map_yaml, eval_episodes=0, overrides=over)
+    run_group([(run, tmp_path / "straight")])
+    # the same run stopped after its second episode (its checkpoint), then continued by a new trainer
+    files = RunFiles(build(run), tmp_path / "resumed", resume=True)
+
+    def stop_after_two(_: int, m) -> None:
+        files.trainer.stop_requested = m.episode >= 2
+
+    train_population([files], on_episode=stop_after_two)
+    assert len(rows(tmp_path / "resumed" / "metrics.csv")) == 2
+    run_group([(run, tmp_path / "resumed")])
+    for name in ("metrics.csv", "assist.csv", "drive_home_failures.json", "resets.json"):
+        straight, resumed = (tmp_path / d / name for d in ("straight", "resumed"))
+        assert resumed.read_bytes() == straight.read_bytes(), name
+    straight = rows(tmp_path / "straight" / "metrics.csv")
+    assert len(straight) == 5 and sum(int(r["takeovers"]) for r in straight) > 0

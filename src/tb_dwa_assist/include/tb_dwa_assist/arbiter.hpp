@@ -77,6 +77,9 @@ class AssistController {
   void restartProgress();
   // Everything: a drive home starts, or time went back.
   void reset();
+  // What reset() leaves: the replanning cadence, counted over the whole run.
+  int replanCounter() const { return replan_counter_; }
+  void restoreReplanCounter(int counter) { replan_counter_ = counter; }
 
   AssistCommand command(const AssistInput& in);
 

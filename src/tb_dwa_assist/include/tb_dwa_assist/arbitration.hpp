@@ -40,6 +40,16 @@ struct DriveHomeDecision {
   Decision decision;  // the command of this step (a stop once the drive has ended)
 };
 
+// What an Arbitration carries from one episode into the next: the takeover rule, the goal, the counters and the
+// replanning cadence. The rest starts afresh with each drive home, so between an episode's end and its drive home
+// this is all of it: a run continued from a checkpoint taken there decides as the uninterrupted one.
+struct ArbitrationState {
+  Takeover::State takeover;
+  std::optional<Point> goal;
+  std::uint32_t dwa_steps = 0, dqn_steps = 0;
+  int replan_counter = 0;
+};
+
 class Arbitration {
  public:
   explicit Arbitration(const ArbiterParams& params);
@@ -63,6 +73,10 @@ class Arbitration {
   // held the drive is neither judged nor driven (the caller leaves the held time out of `step`'s elapsed times).
   // `home` keeps the start pose and what drove for the result.
   DriveHomeDecision driveHomeStep(DriveHome& home, const DriveHomeStep& step, const ArbiterInput& in);
+
+  ArbitrationState state() const;
+  // A fresh Arbitration's state set to `state` (throws std::invalid_argument for negative counts).
+  void restore(const ArbitrationState& state);
 
   const ArbiterParams& params() const { return params_; }
   const AssistController& assist() const { return assist_; }

@@ -28,6 +28,14 @@ class Takeover {
   // enough to hand back.
   std::string reason(double closest, const Decision& decision) const;
   void reset();
+  // Its whole state, to continue from a checkpoint.
+  struct State {
+    bool in_charge = false;
+    int steps = 0, clear = 0;
+    std::uint32_t takeovers = 0;
+  };
+  State state() const { return {in_charge_, steps_, clear_, takeovers_}; }
+  void restore(const State& s);
   bool dwaInCharge() const { return in_charge_; }
   std::uint32_t takeovers() const { return takeovers_; }
   double distance() const { return distance_; }

@@ -180,6 +180,16 @@ def test_arbitration_drives_home_step_by_step():
     assert home.failure_text(outcome).startswith("drive home to (0.50, 1.00) failed (no_path) from (1.00, 1.00, 3.14")
     with pytest.raises(ValueError, match="outcome: expected one of reached, .* got 'lost'"):
         home.failure_text("lost")
+    # the carry-over state a checkpoint keeps, and a bad one named
+    state = a.state()
+    assert set(state) >= {"in_charge", "takeovers", "goal", "dwa_steps", "replan_counter"}
+    fresh = dwa.Arbitration(dwa.ArbiterParams())
+    fresh.restore(state)
+    assert fresh.state() == state
+    with pytest.raises(ValueError, match="arbiter state: 'takeovers' must be >= 0, got -2"):
+        fresh.restore({**state, "takeovers": -2})
+    with pytest.raises(ValueError, match="arbiter state: missing 'goal'"):
+        fresh.restore({k: v for k, v in state.items() if k != "goal"})
     outcome, _ = a.drive_home_step(home, elapsed=2.0, **sensing(3.4, pose=(0.55, 1.0, math.pi)))
     assert outcome == "reached"
     with pytest.raises(ValueError, match="elapsed: expected a finite"):

@@ -86,6 +86,53 @@ class GridSlam:
         self.keep_trajectory = keep_trajectory
         self._tree: list[tuple[np.ndarray, np.ndarray, float, np.ndarray]] = []
 
+    # --- checkpoints -----------------------------------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """A localizing filter's state (particles, weights, odometry, counters, its random stream) as plain lists and
+        numbers, which a checkpoint loads with weights_only: continued from it, the filter updates as it would have.
+        The trajectory tree is not kept; a mapping filter's maps are not checkpointed (ValueError)."""
+        if not self.localizing:
+            raise ValueError(
+                "GridSlam.state_dict: only a localizing filter is checkpointed (a mapping one's maps are not)"
+            )
+        arrays = {k: getattr(self, k) for k in ("poses", "log_weights", "weight_sums", "odom", "update_odom")}
+        state: dict = {k: None if v is None else v.tolist() for k, v in arrays.items()}
+        state["map_to_odom"] = self._map_to_odom.tolist()
+        state["counters"] = [
+            self.linear_distance,
+            self.angular_distance,
+            self.last_update_time,
+            self.updates,
+            self.scans,
+        ]
+        state["rng"] = self.rng.bit_generator.state
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        n = self.config.particles
+        shapes = {"poses": (n, 3), "log_weights": (n,), "weight_sums": (n,), "odom": (3,), "update_odom": (3,)}
+
+        def array(key: str, shape: tuple[int, ...]) -> np.ndarray:
+            if key not in state:
+                raise ValueError(f"slam state: missing '{key}'")
+            value = np.asarray(state[key], dtype=np.float64)
+            if value.shape != shape or not np.all(np.isfinite(value) | (key == "counters")):
+                raise ValueError(f"slam state: '{key}' expected finite values of shape {shape}, got {value.shape}")
+            return value
+
+        def optional(key: str) -> np.ndarray | None:  # the odometry is unknown before the first scan
+            return None if key in state and state[key] is None else array(key, (3,))
+
+        loaded = {key: array(key, shape) for key, shape in shapes.items() if key not in ("odom", "update_odom")}
+        odom, update_odom = optional("odom"), optional("update_odom")
+        map_to_odom, counters = array("map_to_odom", (3,)), array("counters", (5,))
+        self.poses, self.log_weights, self.weight_sums = loaded["poses"], loaded["log_weights"], loaded["weight_sums"]
+        self.odom, self.update_odom, self._map_to_odom = odom, update_odom, map_to_odom
+        linear, angular, last, updates, scans = counters.tolist()
+        self.linear_distance, self.angular_distance, self.last_update_time = linear, angular, last
+        self.updates, self.scans = int(updates), int(scans)
+        self.rng.bit_generator.state = state["rng"]
+
     # --- results ---------------------------------------------------------------------------------------------------
     @property
     def best(self) -> int:

@@ -113,3 +113,36 @@ def test_localization_takes_lds02_scans_whose_beam_count_changes_every_scan(maze
         sim.step(*follower.command(p.x, p.y, p.yaw))
     assert len(counts) > 20 and slam.updates > 10
     assert np.sqrt(np.mean(np.square(errors[10:]))) < 0.05
+
+
+def test_a_localizing_filter_continued_from_its_state_updates_as_the_uninterrupted_one(maze, stress):
+    truth, _, spec = _truth(maze)
+    lidar = stress.lidar
+
+    def filter_() -> GridSlam:
+        return GridSlam(CONFIG, (lidar.mount_x, lidar.mount_y, 0.0), 4, (cells_from_grid(truth), spec), (0, 0, 0))
+
+    def feed(slam: GridSlam, sim: Simulator, steps: int) -> None:
+        for _ in range(steps):
+            o = sim.odom_pose
+            beams = slam.beams(sim.scan(), lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+            slam.process((o.x, o.y, o.yaw), sim.time, beams)
+            sim.step(0.1, 0.3)
+
+    sim, straight = Simulator(maze, stress, seed=4), filter_()
+    feed(straight, sim, 40)
+    state, sim_state = straight.state_dict(), sim.state_dict()
+    feed(straight, sim, 40)
+    resumed, sim = filter_(), Simulator(maze, stress, seed=99)
+    resumed.load_state_dict(state)
+    sim.load_state_dict(sim_state)
+    feed(resumed, sim, 40)
+    assert straight.updates == resumed.updates > 10
+    np.testing.assert_array_equal(resumed.poses, straight.poses)
+    np.testing.assert_array_equal(resumed.map_to_odom(), straight.map_to_odom())
+    with pytest.raises(ValueError, match="slam state: 'poses' expected finite values of shape"):
+        resumed.load_state_dict({**state, "poses": [[0.0, 0.0, float("nan")]] * CONFIG.particles})
+    with pytest.raises(ValueError, match="slam state: missing 'counters'"):
+        resumed.load_state_dict({k: v for k, v in state.items() if k != "counters"})
+    with pytest.raises(ValueError, match="only a localizing filter"):
+        GridSlam(CONFIG).state_dict()

@@ -66,6 +66,29 @@ class Simulator:
         """The executed (v, w) over the last period, as the wheel encoders would report it."""
         return self._v, self._w
 
+    def state_dict(self) -> dict:
+        """Everything that moves (pose, odometry, velocity, the clock, the random stream), to continue from a
+        checkpoint where the robot stands rather than at its spawn pose."""
+        # plain floats: the kernels hand back numpy scalars, which a weights_only checkpoint load refuses
+        return {
+            "pose": [float(v) for v in (self._x, self._y, self._th)],
+            "odom": [float(v) for v in (self._ox, self._oy, self._oth)],
+            "velocity": [float(self._v), float(self._w)],
+            "time_ns": int(self.time_ns),
+            "rng": self.rng.bit_generator.state,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        for key, size in (("pose", 3), ("odom", 3), ("velocity", 2)):
+            values = state.get(key)
+            if values is None or len(values) != size or not all(math.isfinite(float(v)) for v in values):
+                raise WorldError(f"simulator state: '{key}' expected {size} finite numbers, got {values!r}")
+        self._x, self._y, self._th = (float(v) for v in state["pose"])
+        self._ox, self._oy, self._oth = (float(v) for v in state["odom"])
+        self._v, self._w = (float(v) for v in state["velocity"])
+        self.time_ns = int(state["time_ns"])
+        self.rng.bit_generator.state = state["rng"]
+
     def reset(self) -> None:
         """Robot back to its spawn pose, stopped, odometry zeroed; sim time keeps running (never rewinds)."""
         self.teleport(self.spawn)

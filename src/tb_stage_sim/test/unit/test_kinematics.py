@@ -98,3 +98,23 @@ def test_simulator_with_wheel_limits_drives_the_slower_arc():
     ex, ey, eth = closed_form_arc(*result.driven, 0.2)
     assert (limited.pose.x, limited.pose.y, limited.pose.yaw) == pytest.approx((ex, ey, eth), abs=1e-12)
     assert Simulator(world).step(0.15, 1.5).driven is None
+
+
+def test_a_simulator_continued_from_its_state_moves_as_the_uninterrupted_one():
+    from tb_stage_sim.config import noise_profile
+    from tb_stage_sim.errors import WorldError
+
+    world, noisy = make_world(spawn=[0.5, -0.5, 1.0]), noise_profile("stress")
+    straight = Simulator(world, noisy, seed=5)
+    for _ in range(10):
+        straight.step(0.1, 0.4)
+    state = straight.state_dict()
+    resumed = Simulator(world, noisy, seed=6)
+    resumed.load_state_dict(state)
+    for sim in (straight, resumed):
+        for _ in range(10):
+            sim.step(0.12, -0.3)
+    assert (resumed.pose, resumed.odom_pose, resumed.velocity) == (straight.pose, straight.odom_pose, straight.velocity)
+    assert resumed.time_ns == straight.time_ns and (resumed.scan() == straight.scan()).all()
+    with pytest.raises(WorldError, match=r"simulator state: 'pose' expected 3 finite numbers, got \[0.0, nan, 0.0\]"):
+        resumed.load_state_dict({**state, "pose": [0.0, float("nan"), 0.0]})
