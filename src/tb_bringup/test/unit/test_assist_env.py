@@ -52,7 +52,8 @@ def test_every_episode_starts_with_a_drive_home_and_a_failed_one_teleports(assis
     for r in records:
         assert r["teleports"] == r["drive_home_failures"] == len(r["failures"])
         for failure in r["failures"]:
-            assert failure["outcome"] in ("timeout", "no_path") and failure["mode"] in ("plan", "recovery", "rotate")
+            assert failure["outcome"] in ("timeout", "no_path")
+            assert failure["controller"] in ("drive_home", "recovery", "rotate")
             assert len(failure["start"]) == 3 and math.hypot(*failure["start"][:2]) > 0.1  # not already home
 
 
@@ -258,3 +259,20 @@ def test_an_assisted_run_continued_from_its_checkpoint_equals_the_uninterrupted_
         assert resumed.read_bytes() == straight.read_bytes(), name
     straight = rows(tmp_path / "straight" / "metrics.csv")
     assert len(straight) == 5 and sum(int(r["takeovers"]) for r in straight) > 0
+
+
+def test_a_failed_drive_home_is_recorded_with_its_start_and_controller_then_teleports(caplog):
+    from tb_stage_sim.simulator import Pose2D
+
+    run = AssistRun(seed=0, episodes=1, overrides=SHORT, dwa_overrides={"home_timeout": 1.0})  # 5 steps to get home
+    env = build(run).env
+    assert isinstance(env, AssistEnv)
+    env.sim.teleport(Pose2D(1.5, 0.0, 0.0))
+    env.reset()
+    (record,) = env.records
+    assert (record.drive_home_failures, record.teleports) == (1, 1)
+    (failure,) = record.failures
+    assert failure["outcome"] == "timeout" and failure["controller"] in ("drive_home", "recovery", "rotate")
+    assert math.hypot(failure["start"][0] - 1.5, failure["start"][1]) < 0.01
+    assert "drive home to (0.00, 0.00) failed (timeout) from (1.50, 0.00, 0.00 rad)" in caplog.text
+    assert env.sim.pose == Pose2D(*env.sim.world.spawn)  # the simulator's reset
