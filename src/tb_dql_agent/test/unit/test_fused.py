@@ -43,10 +43,12 @@ def test_fused_update_equals_autograd(changes):
     # the dropout masks come from each agent's own generator, seeded alike, in both paths
     losses_b = [plain.update(*_batch(rng_b)) for _ in range(10)]
     np.testing.assert_allclose(losses_a, losses_b, rtol=1e-5)
+    # numpy's OpenBLAS and torch's kernels round apart by CPU: 10 RMSprop steps (a division by the root of a running
+    # square) leave them up to ~2e-7 apart on an AVX2 EPYC, ~1e-7 on an AVX-512 Xeon
     for a, b in zip(fused.q.parameters(), plain.q.parameters(), strict=True):
-        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-7)
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=5e-7)
     for a, b in zip(fused.target.parameters(), plain.target.parameters(), strict=True):
-        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-7)
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=5e-7)
     sa, sb = fused.optimizer.state_dict()["state"], plain.optimizer.state_dict()["state"]
     assert sa.keys() == sb.keys()
     for k in sa:
