@@ -68,15 +68,23 @@ def test_a_ray_sweep_survives_a_killed_worker_with_every_runs_metrics_once(tmp_p
     thread = threading.Thread(target=run_sweep)
     thread.start()
     victim = out / "static_s0"
-    killed = None
+    worker = killed = None
     deadline = time.monotonic() + 600
+    # Scanning /proc takes longer than a short run's window between its first checkpoint and its end, so the worker
+    # is found once, and then stopped at each look: between two looks it runs 50 ms, never past the window
     while killed is None and thread.is_alive() and time.monotonic() < deadline:
+        if worker is None:
+            worker = worker_writing_into(victim) if victim.exists() else None
+            time.sleep(0.05)
+            continue
+        os.kill(worker, signal.SIGSTOP)
         done = episodes(victim / "metrics.csv") if (victim / "metrics.csv").exists() else []
         if (victim / "checkpoint.pt").exists() and 2 <= len(done) < n - 10:
-            killed = worker_writing_into(victim)
-            if killed is not None:
-                os.kill(killed, signal.SIGKILL)
-        time.sleep(0.2)
+            os.kill(worker, signal.SIGKILL)
+            killed = worker
+        else:
+            os.kill(worker, signal.SIGCONT)
+            time.sleep(0.05)
     thread.join(timeout=900)
     assert not failed, failed
     assert killed is not None, "the run ended before a worker could be killed"
