@@ -16,14 +16,20 @@ struct Disc {
   double gap;
 };
 
-Disc bindingDisc(const Pose2D& p, const ObstacleField& field, const Footprint& fp) {
+// `heading`: (cos, sin) of p.yaw, when the caller has them.
+Disc bindingDisc(const Pose2D& p, const Point* heading, const ObstacleField& field, const Footprint& fp) {
   Disc d{0.0, field.distance({p.x, p.y}) - fp.radius};
   if (fp.sensor_radius > 0.0) {
-    const Point sensor{p.x + fp.sensor_x * std::cos(p.yaw), p.y + fp.sensor_x * std::sin(p.yaw)};
+    const double c = heading ? heading->x : std::cos(p.yaw), s = heading ? heading->y : std::sin(p.yaw);
+    const Point sensor{p.x + fp.sensor_x * c, p.y + fp.sensor_x * s};
     const double gap = field.distance(sensor) - fp.sensor_radius;
     if (gap < d.gap) d = {fp.sensor_x, gap};
   }
   return d;
+}
+
+Disc bindingDisc(const Pose2D& p, const ObstacleField& field, const Footprint& fp) {
+  return bindingDisc(p, nullptr, field, fp);
 }
 
 }  // namespace
@@ -58,16 +64,25 @@ Clearance clearanceAlong(const Trajectory& traj, const ObstacleField& field, con
   const double floor = near ? std::min(0.0, start_gap - cell) : 0.0;
   if (near && outwardCosine(traj.start, traj.vel, field, footprint) < kTowardCosine) c.distance_to_hit = 0.0;
   c.min_gap = start_gap;
-  double travelled = 0.0, sum = 0.0;
-  Point prev{traj.start.x, traj.start.y};
-  for (const auto& p : traj.poses) {
-    const double before = travelled;
-    travelled += distance(prev, {p.x, p.y});
-    prev = {p.x, p.y};
-    const double gap = gapAt(p, field, footprint);
+  double sum = 0.0;
+  const bool headings = traj.headings.size() == traj.poses.size();
+  size_t hit = traj.poses.size();
+  for (size_t k = 0; k < traj.poses.size(); ++k) {
+    const Pose2D& p = traj.poses[k];
+    const double gap = bindingDisc(p, headings ? &traj.headings[k] : nullptr, field, footprint).gap;
     c.min_gap = std::min(c.min_gap, gap);
     sum += std::min(gap, cap);
-    if (gap < floor && c.distance_to_hit >= 1e9) c.distance_to_hit = before;  // up to the last free sample
+    if (gap < floor && hit == traj.poses.size()) hit = k;
+  }
+  if (c.distance_to_hit >= 1e9 && hit < traj.poses.size()) {
+    // The arc length up to the last free sample, only for an arc that hits (most do not).
+    double travelled = 0.0;
+    Point prev{traj.start.x, traj.start.y};
+    for (size_t k = 0; k < hit; ++k) {
+      travelled += distance(prev, {traj.poses[k].x, traj.poses[k].y});
+      prev = {traj.poses[k].x, traj.poses[k].y};
+    }
+    c.distance_to_hit = travelled;
   }
   // The start is where the robot is whatever it does: only the samples ahead tell arcs apart.
   c.mean_gap = traj.poses.empty() ? std::min(start_gap, cap) : sum / double(traj.poses.size());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace tb_dwa_assist {
 
@@ -25,6 +26,13 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
   DwaResult result;
   const Window win = dynamicWindow(current, c.planner, c.robot, c.period);
   const double v_max = std::min(topSpeed(c.planner), topSpeed(c.robot));
+  std::vector<ArcTurn> turns;  // one per turn rate of the window: the arcs' trigonometry, shared by their speeds
+  turns.reserve(static_cast<size_t>(c.w_samples) + 1);
+  auto turn = [&](double w) -> const ArcTurn& {
+    for (const ArcTurn& t : turns)
+      if (t.w() == w) return t;
+    return turns.emplace_back(pose, w, c.horizon, c.dt);
+  };
   for (const Velocity& vel : sampleWindow(win, c.v_samples, c.w_samples)) {
     if (!executable(vel, c.robot) || !executable(vel, c.planner)) continue;  // the firmware would bend the arc
     // Standing still is never a plan: it is where DWA's local minima leave a robot (the arbiter stops by itself
@@ -32,7 +40,7 @@ DwaResult DwaPlanner::plan(const Pose2D& pose, const Velocity& current, const Po
     if (std::abs(vel.v) < 1e-3 && std::abs(vel.w) < c.min_turn) continue;
     Candidate cand;
     cand.vel = vel;
-    const Trajectory traj = simulateArc(pose, vel, c.horizon, c.dt);
+    const Trajectory traj = turn(vel.w).arc(vel.v);
     cand.gap = clearanceAlong(traj, field, c.footprint, c.clearance_cap);
     cand.admissible = admissible(vel, cand.gap, std::min(c.planner.acc_v, c.robot.acc_v), c.period);
     cand.heading = headingScore(traj, target);

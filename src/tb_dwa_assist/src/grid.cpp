@@ -46,36 +46,45 @@ std::vector<float> Grid::distanceField() const {
   // value in double precision, so the parabola intersections stay exact.
   const double far = 1e12;
   const int w = width_, h = height_;
-  std::vector<double> f(static_cast<size_t>(w) * h);
+  // The DWA builds a field every control cycle: scratch kept per thread spares it the allocations (a few hundred
+  // kB, fresh pages each time).
+  thread_local std::vector<double> f, z;
+  thread_local std::vector<int> below, v;
+  f.resize(static_cast<size_t>(w) * h);
   // Columns: on a 0/1 grid the lower envelope is the squared distance to the nearest occupied cell of the column
   // (the intersections are exact half-integers), so two sweeps give the transform's values exactly, row by row.
+  // The downward sweep keeps its distances in f until the upward one takes the smaller.
   const int none = std::numeric_limits<int>::max() / 4;
-  std::vector<int> above(static_cast<size_t>(w) * h);
+  below.assign(w, none);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
-      above[i] = cells_[i] ? 0 : (y > 0 ? std::min(none, above[i - w] + 1) : none);
+      below[x] = cells_[i] ? 0 : (y > 0 ? std::min(none, below[x] + 1) : none);
+      f[i] = below[x];
     }
   }
-  std::vector<int> below(w, none);
+  below.assign(w, none);
   for (int y = h - 1; y >= 0; --y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
       below[x] = cells_[i] ? 0 : std::min(none, below[x] + 1);
-      const int d = std::min(above[i], below[x]);
+      const int d = std::min(static_cast<int>(f[i]), below[x]);
       f[i] = d >= none ? far : double(d) * d;
     }
   }
   const int n_max = std::max(w, h);
-  std::vector<double> line(n_max), out(n_max), z(n_max + 1);
-  std::vector<int> v(n_max);
-  auto transform1d = [&](int n) {
+  z.resize(n_max + 1);
+  v.resize(n_max);
+  std::vector<float> dist(f.size());
+  const bool any = std::any_of(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; });
+  for (int y = 0; y < h; ++y) {
+    const double* line = &f[static_cast<size_t>(y) * w];
     auto meet = [&](int q, int p) { return ((line[q] + double(q) * q) - (line[p] + double(p) * p)) / (2.0 * (q - p)); };
     int k = 0;
     v[0] = 0;
     z[0] = -std::numeric_limits<double>::infinity();
     z[1] = std::numeric_limits<double>::infinity();
-    for (int q = 1; q < n; ++q) {
+    for (int q = 1; q < w; ++q) {
       double s = meet(q, v[k]);
       while (s <= z[k]) {
         --k;
@@ -87,21 +96,13 @@ std::vector<float> Grid::distanceField() const {
       z[k + 1] = std::numeric_limits<double>::infinity();
     }
     k = 0;
-    for (int q = 0; q < n; ++q) {
+    float* out = &dist[static_cast<size_t>(y) * w];
+    for (int q = 0; q < w; ++q) {
       while (z[k + 1] < q) ++k;
       const double d = double(q - v[k]);
-      out[q] = d * d + line[v[k]];
+      out[q] = any ? static_cast<float>(std::sqrt(d * d + line[v[k]]) * resolution_)
+                   : std::numeric_limits<float>::infinity();
     }
-  };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) line[x] = f[y * w + x];
-    transform1d(w);
-    for (int x = 0; x < w; ++x) f[y * w + x] = out[x];
-  }
-  const bool any = std::any_of(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; });
-  std::vector<float> dist(f.size());
-  for (size_t i = 0; i < f.size(); ++i) {
-    dist[i] = any ? static_cast<float>(std::sqrt(f[i]) * resolution_) : std::numeric_limits<float>::infinity();
   }
   return dist;
 }

@@ -108,22 +108,23 @@ tb::Velocity velocity(const std::string& name, const std::tuple<double, double>&
 }
 
 // What the DWA side did, as a dict: {v, w, mode (plan | recovery | rotate), steered, no_path, arcs, best}.
-void putAssist(py::dict& d, const tb::AssistCommand& out) {
+// `arcs`: each scored arc as a tuple (some 800 of them: the in-process loop, which only drives, skips them).
+void putAssist(py::dict& d, const tb::AssistCommand& out, bool arcs = true) {
   d["v"] = out.cmd.v;
   d["w"] = out.cmd.w;
   d["mode"] = tb::modeName(out.mode);
   d["steered"] = py::make_tuple(out.steered.x, out.steered.y);
   d["no_path"] = out.no_path;
   if (out.plan) {
-    py::list arcs;
-    for (const auto& a : out.plan->candidates)
-      arcs.append(py::make_tuple(a.vel.v, a.vel.w, a.admissible, a.heading, a.clearance, a.velocity, a.score));
-    d["arcs"] = arcs;
     d["best"] = out.plan->found ? out.plan->best : -1;
+    if (!arcs) return;
+    py::list scored;
+    for (const auto& a : out.plan->candidates)
+      scored.append(py::make_tuple(a.vel.v, a.vel.w, a.admissible, a.heading, a.clearance, a.velocity, a.score));
+    d["arcs"] = scored;
   }
 }
 
-// A decision as a dict: {controller, reason, v, w, closest}, and the DWA side's keys when it ran.
 // An Arbitration's carry-over state as a plain dict (a checkpoint's), and back; a missing key or a wrong type is a
 // ValueError naming it.
 constexpr const char* kStateKeys[] = {"in_charge", "takeover_steps", "clear_scans", "takeovers",
@@ -172,9 +173,10 @@ tb::ArbitrationState stateOf(const py::dict& d) {
   return s;
 }
 
-py::dict decisionDict(const tb::Decision& decision) {
+// A decision as a dict: {controller, reason, v, w, closest}, and the DWA side's keys when it ran.
+py::dict decisionDict(const tb::Decision& decision, bool arcs) {
   py::dict d;
-  if (decision.assist) putAssist(d, *decision.assist);
+  if (decision.assist) putAssist(d, *decision.assist, arcs);
   d["controller"] = tb::controllerName(decision.controller);
   d["reason"] = decision.reason;
   d["v"] = decision.cmd.v;
@@ -384,15 +386,17 @@ PYBIND11_MODULE(_core, m) {
           [](tb::Arbitration& a, std::optional<std::tuple<double, double, double>> robot,
              std::tuple<double, double> current, const py::array& ranges, double angle_min, double angle_increment,
              double range_min, double range_max, double now, std::tuple<double, double> dqn,
-             std::optional<std::string> stale) {
+             std::optional<std::string> stale, bool arcs) {
             const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
             const auto [v, w] = dqn;  // a non-finite command is the arbiter's to refuse
-            return decisionDict(a.decide(arbiterInput(s, robot, current, now, std::move(stale)), {v, w}));
+            return decisionDict(a.decide(arbiterInput(s, robot, current, now, std::move(stale)), {v, w}), arcs);
           },
           py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
           py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("dqn"), py::arg("stale") = py::none(),
+          py::arg("arcs") = false,
           "The command for the DQN's (v, w): {controller (dqn | dwa | recovery | rotate | stop), reason, v, w, "
-          "closest, ...}; `stale`: why the sensors cannot be used (a stop).")
+          "closest, ...}; `stale`: why the sensors cannot be used (a stop); `arcs`: each scored arc too, as "
+          "(v, w, admissible, heading, clearance, velocity, score) under 'arcs'.")
       .def(
           "start_drive_home",
           [](tb::Arbitration& a, std::tuple<double, double> target, double tolerance, double timeout) {
@@ -405,7 +409,7 @@ PYBIND11_MODULE(_core, m) {
           [](tb::Arbitration& a, tb::DriveHome& home, std::optional<std::tuple<double, double, double>> robot,
              std::tuple<double, double> current, const py::array& ranges, double angle_min, double angle_increment,
              double range_min, double range_max, double now, double elapsed, std::optional<std::string> stale,
-             double elapsed_wall) {
+             double elapsed_wall, bool arcs) {
             const Scan s = scan(ranges, angle_min, angle_increment, range_min, range_max);
             const tb::ArbiterInput in = arbiterInput(s, robot, current, now, std::move(stale));
             finite("elapsed", elapsed);
@@ -416,13 +420,14 @@ PYBIND11_MODULE(_core, m) {
             step.elapsed = elapsed;
             step.elapsed_wall = elapsed_wall;
             const tb::DriveHomeDecision d = a.driveHomeStep(home, step, in);
-            return std::make_tuple(std::string(tb::outcomeName(d.outcome)), decisionDict(d.decision));
+            return std::make_tuple(std::string(tb::outcomeName(d.outcome)), decisionDict(d.decision, arcs));
           },
           py::arg("home"), py::arg("pose"), py::arg("current"), py::arg("ranges"), py::arg("angle_min"),
           py::arg("angle_increment"), py::arg("range_min"), py::arg("range_max"), py::arg("now"), py::arg("elapsed"),
-          py::arg("stale") = py::none(), py::arg("elapsed_wall") = 0.0,
+          py::arg("stale") = py::none(), py::arg("elapsed_wall") = 0.0, py::arg("arcs") = false,
           "(outcome, decision): outcome '' while the drive goes on, else reached, timeout, no_path, ...; the "
-          "decision's command is a stop once it ends. `elapsed`: s of sim time since the goal arrived.")
+          "decision's command is a stop once it ends. `elapsed`: s of sim time since the goal arrived; `arcs` as "
+          "decide's.")
       .def_property_readonly("takeovers", [](const tb::Arbitration& a) { return a.takeover().takeovers(); })
       .def_property_readonly("dwa_in_charge", [](const tb::Arbitration& a) { return a.takeover().dwaInCharge(); })
       .def_property_readonly("dwa_steps", &tb::Arbitration::dwaSteps)

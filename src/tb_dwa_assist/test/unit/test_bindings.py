@@ -144,6 +144,15 @@ def sensing(d: float, **kwargs) -> dict:
     return {"pose": (0.0, 0.0, 0.0), "current": (0.0, 0.0), "ranges": wall_scan(d), "now": 0.0, **LAYOUT, **kwargs}
 
 
+def test_the_scored_arcs_come_only_when_asked_and_do_not_change_the_decision():
+    params = dwa.ArbiterParams.from_dict({"takeover_distance": 1.0})  # the DWA plans in front of a wall 0.6 m off
+    plain = dwa.Arbitration(params).decide(dqn=(0.15, 0.0), **sensing(0.6))
+    scored = dwa.Arbitration(params).decide(dqn=(0.15, 0.0), arcs=True, **sensing(0.6))
+    assert plain["mode"] == "plan" and "arcs" not in plain and plain["best"] >= 0
+    assert len(scored["arcs"]) > 100 and scored["arcs"][scored["best"]][:2] == (scored["v"], scored["w"])
+    assert {k: v for k, v in scored.items() if k != "arcs"} == plain
+
+
 def test_arbitration_decides_as_the_node():
     a = dwa.Arbitration(dwa.ArbiterParams())
     clear = a.decide(dqn=(0.15, 0.0), **sensing(0.6))
