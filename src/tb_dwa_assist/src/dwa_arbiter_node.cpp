@@ -161,21 +161,17 @@ class Arbiter {
     if (d.assist && d.assist->no_path)
       ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", d.assist->steered.x,
                         d.assist->steered.y);
-    if (d.assist && d.assist->plan && pose && candidates_pub_.getNumSubscribers() > 0) {
-      tb_msgs::DwaCandidates msg = tb::candidatesMessage(*pose, d.assist->steered, *d.assist->plan, p_.dwa.horizon);
-      msg.header.stamp = scanStampOrNow();
-      msg.header.frame_id = p_.map_frame;
-      candidates_pub_.publish(msg);
-    }
     if (state.header.stamp.isZero()) state.header.stamp = scanStampOrNow();
+    if (d.assist && d.assist->plan && pose && candidates_pub_.getNumSubscribers() > 0) {
+      std_msgs::Header header;
+      header.stamp = state.header.stamp;
+      header.frame_id = p_.map_frame;
+      candidates_pub_.publish(tb::candidatesMessage(*pose, d.assist->steered, *d.assist->plan, p_.dwa.horizon, header));
+    }
     tb::fillState(state, d, core_);
     cmd_pub_.publish(state.cmd);
     state_pub_.publish(state);
-    diagnose(d);
-  }
-
-  // /diagnostics on each change of level or message, and once a second (wall) otherwise.
-  void diagnose(const tb::Decision& d) {
+    // /diagnostics on each change of level or message, and once a second (wall) otherwise.
     diagnostic_msgs::DiagnosticArray array;
     array.status.push_back(tb::diagnosticStatus(d, core_));
     if (!diagnostics_due_.due(array.status.back().level, array.status.back().message, wallNow())) return;
@@ -230,10 +226,7 @@ class Arbiter {
         ros::WallDuration(0.1).sleep();
         lock.lock();
       }
-      tb_msgs::DriveHomeFeedback fb;
-      fb.distance = home.status().remaining;
-      fb.controller = home.controller();
-      action_->publishFeedback(fb);
+      action_->publishFeedback(tb::driveHomeFeedback(home));
       // One command per scan: in lockstep the next scan is the simulator's answer; on a robot it comes at 5 Hz.
       answered = sensors_.waitForScanAfter(lock, used_scan_) || !p_.sync_to_clock;
       lock.unlock();

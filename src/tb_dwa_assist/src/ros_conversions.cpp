@@ -157,8 +157,17 @@ tb_msgs::DriveHomeResult driveHomeResult(DriveHomeOutcome outcome, const DriveHo
   return result;
 }
 
-tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& r, double horizon) {
+tb_msgs::DriveHomeFeedback driveHomeFeedback(const DriveHome& home) {
+  tb_msgs::DriveHomeFeedback fb;
+  fb.distance = home.status().remaining;
+  fb.controller = home.controller();
+  return fb;
+}
+
+tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& r, double horizon,
+                                         const std_msgs::Header& header) {
   tb_msgs::DwaCandidates msg;
+  msg.header = header;
   msg.start.x = pose.x;
   msg.start.y = pose.y;
   msg.start.theta = pose.yaw;

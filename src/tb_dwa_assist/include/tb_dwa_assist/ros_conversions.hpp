@@ -9,6 +9,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/node_handle.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Header.h>
 #include <tb_msgs/ArbiterState.h>
 #include <tb_msgs/DriveHomeAction.h>
 #include <tb_msgs/DwaCandidates.h>
@@ -48,12 +49,15 @@ std::string outcomeConstant(DriveHomeOutcome outcome);
 // The result of a drive home that ended with `outcome` on the scan stamped `last_scan`.
 tb_msgs::DriveHomeResult driveHomeResult(DriveHomeOutcome outcome, const DriveHome& home, const ros::Time& last_scan);
 
-// Every scored arc with its terms, planned from `pose` toward `target` over `horizon` s (header left to the caller).
+// What a drive home in progress reports: the distance left and what drove the last command.
+tb_msgs::DriveHomeFeedback driveHomeFeedback(const DriveHome& home);
+
 // The decision as the arbiter's /diagnostics status (rqt_robot_monitor): OK while the DQN or the DWA drive, WARN
 // while a person holds the robot, ERROR while it is stopped, the reason as the message for those two.
 diagnostic_msgs::DiagnosticStatus diagnosticStatus(const Decision& decision, const Arbitration& core);
 
+// Every scored arc with its terms, planned from `pose` toward `target` over `horizon` s, in `header`.
 tb_msgs::DwaCandidates candidatesMessage(const Pose2D& pose, const Point& target, const DwaResult& result,
-                                         double horizon);
+                                         double horizon, const std_msgs::Header& header);
 
 }  // namespace tb_dwa_assist
