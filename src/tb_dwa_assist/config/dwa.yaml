@@ -44,6 +44,7 @@ backup_speed: 0.05         # m/s reversing when already inside the clearance (0:
 escape_gap: 0.05           # m: driving home, recovering (stuck, no admissible arc) this close: first move out
 escape_speed: 0.1          # m/s: forward or back, straight or turning, whichever ends farthest out (0: never)
 rotate_threshold: 1.0      # rad: driving home, turn in place first when the path is this far off the heading (0: never)
+home_sensor_clearance: 0.0  # m kept clear around the LiDAR driving home, when no scan test is judged (0: the body only)
 backup_check: 0.4          # s of reversing that must leave the obstacle behind
 backup_margin: 0.02        # m beyond the clearance a back-up goes on to, once started
 teleop_timeout: 2.0        # s (wall): a teleop/cmd_vel command drives this long, the episode held (e_stop: held still)

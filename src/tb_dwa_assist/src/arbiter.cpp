@@ -57,8 +57,18 @@ const char* modeName(AssistMode mode) {
   return "?";
 }
 
+namespace {
+// Driving home the episode is over: a scan range under the DQN's collision distance ends nothing, and only the
+// body must stay clear. The takeover's LiDAR clearance would shut the robot out of gaps A* routes it through.
+DwaConfig homeDwa(const ArbiterParams& params) {
+  DwaConfig c = params.dwa;
+  c.footprint.sensor_radius = params.home_sensor_clearance;
+  return c;
+}
+}  // namespace
+
 AssistController::AssistController(const ArbiterParams& params)
-    : params_(params), planner_(params.dwa), stuck_(params.stuck_time, 0.05) {}
+    : params_(params), planner_(params.dwa), home_planner_(homeDwa(params)), stuck_(params.stuck_time, 0.05) {}
 
 void AssistController::setMap(Grid map) {
   inflated_ = map.inflated(params_.inflation);
@@ -89,7 +99,8 @@ AssistCommand AssistController::command(const AssistInput& in) {
   AssistCommand out;
   const Pose2D& pose = in.pose;
   Point target = in.target;
-  const DwaConfig& c = planner_.config();
+  const DwaPlanner& planner = in.drive_home ? home_planner_ : planner_;
+  const DwaConfig& c = planner.config();
   ObstacleField field({pose.x, pose.y}, params_.local_radius, params_.local_resolution);
   const std::vector<Point> returns = scanPoints(in.scan, pose, c.footprint.sensor_x);
   field.addMap(map_, returns);
@@ -109,7 +120,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
     out.mode = AssistMode::kRecovery;
     // Re-choosing the way out every step swings between ways that undo each other (ahead-left, back-right).
     const bool keep = escape_ && !deepens(simulateArc(pose, *escape_, c.period, c.dt), field, c.footprint);
-    out.cmd = keep ? *escape_ : safeTurn(pose, field, recovery_w_);
+    out.cmd = keep ? *escape_ : safeTurn(pose, field, recovery_w_, c);
     return out;
   }
   if (!map_.empty() && in.has_goal) {
@@ -135,7 +146,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
       // Keep the direction once turning: near a wall the short way can be blocked (the off-centre LiDAR swings
       // toward it), and re-choosing the short way every period would swing back and forth forever.
       const double sign = rotate_sign_ != 0.0 ? rotate_sign_ : (error > 0.0 ? 1.0 : -1.0);
-      const Velocity turn = safeTurn(pose, field, sign * params_.recovery_turn);
+      const Velocity turn = safeTurn(pose, field, sign * params_.recovery_turn, c);
       const bool reversed = rotate_sign_ != 0.0 && turn.w * rotate_sign_ < 0.0;
       if (turn.w != 0.0 && !reversed) {
         rotate_sign_ = turn.w > 0.0 ? 1.0 : -1.0;
@@ -149,7 +160,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
     }
   }
   rotate_sign_ = 0.0;
-  out.plan = planner_.plan(pose, in.current, target, field);
+  out.plan = planner.plan(pose, in.current, target, field);
   // Progress is judged on the final target (the look-ahead point moves with the robot), along the path when there
   // is one: in the maze the way home first leads away from it.
   const double to_go =
@@ -172,7 +183,7 @@ AssistCommand AssistController::command(const AssistInput& in) {
       recovery_until_ = in.now + params_.recovery_time;
       recovery_w_ = rec.w;
     }
-    out.cmd = escape_ ? *escape_ : safeTurn(pose, field, rec.w);
+    out.cmd = escape_ ? *escape_ : safeTurn(pose, field, rec.w, c);
     return out;
   }
   out.cmd = out.plan->cmd;
@@ -181,12 +192,13 @@ AssistCommand AssistController::command(const AssistInput& in) {
 
 // Turning in place swings the off-centre LiDAR: turn the preferred way if that keeps the footprint clear over one
 // period, else the other way, else stay still.
-Velocity AssistController::safeTurn(const Pose2D& pose, const ObstacleField& field, double w) const {
-  const Footprint& fp = planner_.config().footprint;
+Velocity AssistController::safeTurn(const Pose2D& pose, const ObstacleField& field, double w,
+                                    const DwaConfig& c) const {
+  const Footprint& fp = c.footprint;
   const double now_gap = gapAt(pose, field, fp);
   for (double sign : {1.0, -1.0}) {
     const double turn = sign * w;
-    const Pose2D next{pose.x, pose.y, pose.yaw + turn * planner_.config().period};
+    const Pose2D next{pose.x, pose.y, pose.yaw + turn * c.period};
     const double gap = gapAt(next, field, fp);
     if (gap > 0.0 || gap >= now_gap) return Velocity{0.0, turn};
   }

@@ -52,6 +52,7 @@ const std::map<std::string, Real>& reals() {
     t["sensor_x"] = {[](ArbiterParams& p) -> double& { return p.dwa.footprint.sensor_x; }, -HUGE_VAL, false,
                      "a finite number (m)"};
     non_negative("sensor_clearance", [](ArbiterParams& p) -> double& { return p.dwa.footprint.sensor_radius; });
+    non_negative("home_sensor_clearance", [](ArbiterParams& p) -> double& { return p.home_sensor_clearance; });
     positive("clearance_cap", [](ArbiterParams& p) -> double& { return p.dwa.clearance_cap; });
     non_negative("min_turn", [](ArbiterParams& p) -> double& { return p.dwa.min_turn; });
     // 0: the DWA never takes over (DQL alone; the arbiter still drives home)

@@ -130,8 +130,10 @@ TEST(Assist, OnceBackingOutItGoesOnToAMarginBeyondTheClearance) {
 TEST(Assist, DrivingHomeWithNoAdmissibleArcCloseToAWallItMovesOutAndHoldsThatWayOut) {
   // Facing a wall a few millimetres outside the LiDAR disc, the target through it: no arc is admissible, and
   // turning in place alone leaves the robot where it is. Driving home it moves out, farther from the wall, and
-  // keeps the same command for the recovery time instead of choosing again each step.
-  const ArbiterParams p;
+  // keeps the same command for the recovery time instead of choosing again each step. Driving home with the
+  // takeover's LiDAR disc, so that one wall distance is just outside both.
+  ArbiterParams p;
+  p.home_sensor_clearance = p.dwa.footprint.sensor_radius;
   const double edge = p.dwa.footprint.sensor_radius + 0.016;
   const WallScan near = wallAhead(edge + 0.005);
   auto home = [&](const ScanView& scan, double now) {

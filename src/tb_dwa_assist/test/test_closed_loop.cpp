@@ -188,6 +188,22 @@ TEST(ClosedLoop, DrivesHomeFromWhereEpisodesEndAtWallEndsAndBesideTheParkedRobot
   }
 }
 
+TEST(ClosedLoop, DrivesHomeOutOfThePocketBetweenTheParkedRobotAndTheTopWall) {
+  // Where the last drives home of the Fig. 6 runs failed: above and right of the parked robot, A*'s path west
+  // through its 0.395 m gap to the top wall. With the takeover's LiDAR disc (0.15 m) that gap admits only arcs of
+  // about 1 cm/s; driving home only the body must stay clear.
+  const Pose2D starts[] = {
+      {1.643, 2.020, -1.017}, {1.869, 1.835, 2.996}, {1.696, 2.003, -1.229}, {1.768, 2.033, -3.040}};
+  for (unsigned seed = 0; seed < 2; ++seed) {
+    for (const Pose2D& start : starts) {
+      const Outcome r = driveHome(start, seed);
+      EXPECT_TRUE(r.reached) << "seed " << seed << " from (" << start.x << ", " << start.y << ", " << start.yaw
+                             << "): " << r.str();
+      EXPECT_GT(r.min_body, 0.0);
+    }
+  }
+}
+
 TEST(ClosedLoop, FollowingThePathAwayFromHomeIsNotStuck) {
   // From the middle corridor the way home leads up, away from (0, 0), for about 1.3 m before it turns toward it:
   // straight-line progress would call that stuck after 3 s and turn toward free space.

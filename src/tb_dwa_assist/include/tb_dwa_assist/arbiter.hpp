@@ -86,10 +86,11 @@ class AssistController {
   const DwaPlanner& planner() const { return planner_; }
 
  private:
-  Velocity safeTurn(const Pose2D& pose, const ObstacleField& field, double w) const;
+  Velocity safeTurn(const Pose2D& pose, const ObstacleField& field, double w, const DwaConfig& c) const;
 
   ArbiterParams params_;
   DwaPlanner planner_;
+  DwaPlanner home_planner_;  // the same with the drive home's LiDAR clearance (home_sensor_clearance)
   Grid map_, inflated_;
   std::vector<float> clearance_;
   std::optional<std::vector<Point>> path_;

@@ -45,6 +45,7 @@ struct ArbiterParams {
   double escape_gap = 0.05;       // m: recovering with less gap than this, first move out (escapeCommand)
   double escape_speed = 0.1;      // m/s of that move, forward or back (0: never; turn toward free space only)
   double rotate_threshold = 1.0;  // rad: driving home, turn in place first when the path is this far off (0: never)
+  double home_sensor_clearance = 0.0;  // m kept clear around the LiDAR while driving home (0: the body only)
   // A person
   double teleop_timeout = 2.0;  // s (wall): a teleop/cmd_vel command drives (and holds the episode) this long
 
