@@ -27,20 +27,26 @@ void ObstacleField::addMap(const Grid& map, const std::vector<Point>& seen) {
       }
     }
   }
-  // The grids are axis-aligned: a window column maps to one map column, a row to one map row.
-  std::vector<int> map_x(grid_.width()), map_y(grid_.height());
-  for (int x = 0; x < grid_.width(); ++x) map_x[x] = map.toCell(grid_.toWorld({x, 0})).x;
-  for (int y = 0; y < grid_.height(); ++y) map_y[y] = map.toCell(grid_.toWorld({0, y})).y;
+  // The grids are axis-aligned: a window column maps to one map column, a row to one map row, and consecutive
+  // window columns to the same map column (5 of them at 1 cm in a 5 cm map) are one run, decided once per row.
+  struct Run {
+    int begin, end, map_x;
+  };
+  std::vector<Run> runs;
+  for (int x = 0; x < grid_.width(); ++x) {
+    const int mx = map.toCell(grid_.toWorld({x, 0})).x;
+    if (runs.empty() || runs.back().map_x != mx) runs.push_back({x, x, mx});
+    runs.back().end = x + 1;
+  }
   for (int y = 0; y < grid_.height(); ++y) {
-    for (int x = 0; x < grid_.width(); ++x) {
-      const Cell local{x, y};
-      const Cell in_map{map_x[x], map_y[y]};
-      const int sx = in_map.x - lo.x + 1, sy = in_map.y - lo.y + 1;
+    const int my = map.toCell(grid_.toWorld({0, y})).y, sy = my - lo.y + 1;
+    for (const Run& run : runs) {
+      const Cell in_map{run.map_x, my};
+      const int sx = in_map.x - lo.x + 1;
       if (sx >= 0 && sy >= 0 && sx < w && sy < h && scanned[static_cast<std::size_t>(sy) * w + sx]) continue;
-      if (map.inside(in_map) && map.occupied(in_map)) {
-        grid_.set(local, true);
-        any_ = true;
-      }
+      if (!map.inside(in_map) || !map.occupied(in_map)) continue;
+      for (int x = run.begin; x < run.end; ++x) grid_.set({x, y}, true);
+      any_ = true;
     }
   }
 }
