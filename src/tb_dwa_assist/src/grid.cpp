@@ -41,20 +41,20 @@ void Grid::set(Cell c, bool occupied) {
   if (inside(c)) cells_[index(c)] = occupied;
 }
 
-std::vector<float> Grid::distanceField() const {
-  // Separable exact squared EDT (Felzenszwalb & Huttenlocher 2012): columns, then rows. "Far" is a large finite
-  // value in double precision, so the parabola intersections stay exact.
-  const double far = 1e12;
+namespace {
+// "Far" is a large finite value in double precision, so the parabola intersections stay exact.
+constexpr double kFar = 1e12;
+}  // namespace
+
+std::vector<double> Grid::columnDistances() const {
+  // Separable exact squared EDT (Felzenszwalb & Huttenlocher 2012), columns first: on a 0/1 grid the lower envelope
+  // is the squared distance to the nearest occupied cell of the column (the intersections are exact half-integers),
+  // so two sweeps give the transform's values exactly. The downward sweep keeps its distances in f until the upward
+  // one takes the smaller.
   const int w = width_, h = height_;
-  // The DWA builds a field every control cycle: scratch kept per thread spares it the allocations (a few hundred
-  // kB, fresh pages each time).
-  thread_local std::vector<double> f, z;
-  thread_local std::vector<int> below, v;
-  f.resize(static_cast<size_t>(w) * h);
-  // Columns: on a 0/1 grid the lower envelope is the squared distance to the nearest occupied cell of the column
-  // (the intersections are exact half-integers), so two sweeps give the transform's values exactly, row by row.
-  // The downward sweep keeps its distances in f until the upward one takes the smaller.
+  std::vector<double> f(static_cast<size_t>(w) * h);
   const int none = std::numeric_limits<int>::max() / 4;
+  thread_local std::vector<int> below;
   below.assign(w, none);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -69,41 +69,53 @@ std::vector<float> Grid::distanceField() const {
       const size_t i = static_cast<size_t>(y) * w + x;
       below[x] = cells_[i] ? 0 : std::min(none, below[x] + 1);
       const int d = std::min(static_cast<int>(f[i]), below[x]);
-      f[i] = d >= none ? far : double(d) * d;
+      f[i] = d >= none ? kFar : double(d) * d;
     }
   }
-  const int n_max = std::max(w, h);
-  z.resize(n_max + 1);
-  v.resize(n_max);
-  std::vector<float> dist(f.size());
-  const bool any = std::any_of(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; });
-  for (int y = 0; y < h; ++y) {
-    const double* line = &f[static_cast<size_t>(y) * w];
-    auto meet = [&](int q, int p) { return ((line[q] + double(q) * q) - (line[p] + double(p) * p)) / (2.0 * (q - p)); };
-    int k = 0;
-    v[0] = 0;
-    z[0] = -std::numeric_limits<double>::infinity();
-    z[1] = std::numeric_limits<double>::infinity();
-    for (int q = 1; q < w; ++q) {
-      double s = meet(q, v[k]);
-      while (s <= z[k]) {
-        --k;
-        s = meet(q, v[k]);
-      }
-      ++k;
-      v[k] = q;
-      z[k] = s;
-      z[k + 1] = std::numeric_limits<double>::infinity();
+  return f;
+}
+
+bool Grid::anyOccupied() const {
+  return std::any_of(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; });
+}
+
+void Grid::rowDistances(const std::vector<double>& columns, int y, float* out) const {
+  // The row's lower envelope of parabolas over the columns' squared distances.
+  const int w = width_;
+  thread_local std::vector<double> z;
+  thread_local std::vector<int> v;
+  z.resize(w + 1);
+  v.resize(w);
+  const double* line = &columns[static_cast<size_t>(y) * w];
+  auto meet = [&](int q, int p) { return ((line[q] + double(q) * q) - (line[p] + double(p) * p)) / (2.0 * (q - p)); };
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  for (int q = 1; q < w; ++q) {
+    double s = meet(q, v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = meet(q, v[k]);
     }
-    k = 0;
-    float* out = &dist[static_cast<size_t>(y) * w];
-    for (int q = 0; q < w; ++q) {
-      while (z[k + 1] < q) ++k;
-      const double d = double(q - v[k]);
-      out[q] = any ? static_cast<float>(std::sqrt(d * d + line[v[k]]) * resolution_)
-                   : std::numeric_limits<float>::infinity();
-    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
   }
+  k = 0;
+  for (int q = 0; q < w; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double d = double(q - v[k]);
+    out[q] = static_cast<float>(std::sqrt(d * d + line[v[k]]) * resolution_);
+  }
+}
+
+std::vector<float> Grid::distanceField() const {
+  std::vector<float> dist(static_cast<size_t>(width_) * height_, std::numeric_limits<float>::infinity());
+  if (!anyOccupied()) return dist;
+  const std::vector<double> columns = columnDistances();
+  for (int y = 0; y < height_; ++y) rowDistances(columns, y, &dist[static_cast<size_t>(y) * width_]);
   return dist;
 }
 

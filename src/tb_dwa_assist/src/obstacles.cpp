@@ -62,12 +62,15 @@ void ObstacleField::addPoints(const std::vector<Point>& points) {
 }
 
 void ObstacleField::build() {
-  if (any_) dist_ = grid_.distanceField();
+  if (!any_) return;
+  columns_ = grid_.columnDistances();
+  dist_.resize(columns_.size());
+  row_done_.assign(grid_.height(), 0);
 }
 
 double ObstacleField::raw(Cell c) const {
   if (!grid_.inside(c)) return radius_;
-  return dist_[c.y * grid_.width() + c.x];
+  return row(c.y)[c.x];
 }
 
 Point ObstacleField::awayFrom(Point p) const {

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "tb_dwa_assist/grid.hpp"
 #include "tb_dwa_assist/obstacles.hpp"
@@ -68,6 +70,30 @@ TEST(ObstacleField, PointsAndMapAreConservative) {
   EXPECT_LE(f.distance({0.0, 0.0}), 0.5);
   EXPECT_GT(f.distance({0.0, 0.0}), 0.47);
   EXPECT_DOUBLE_EQ(f.distance({5.0, 5.0}), 1.0);
+}
+
+TEST(ObstacleField, RowsTransformedAsTheyAreReadGiveTheWholeTransformsValues) {
+  // The field transforms a row the first time it is read, in any order: every cell, read from the bottom row up and
+  // from the top row down, is the full transform's value (conservative offset and cap applied).
+  const double radius = 0.4, res = 0.01;
+  std::vector<Point> points;
+  for (int i = 0; i < 60; ++i) points.push_back({-0.35 + 0.0117 * i, 0.25 * std::sin(0.3 * i)});
+  Grid reference(80, 80, res, {-radius, -radius});
+  for (const Point& p : points) reference.set(reference.toCell(p), true);
+  const std::vector<float> full = reference.distanceField();
+  for (const bool upward : {true, false}) {
+    ObstacleField f({0, 0}, radius, res);
+    f.addPoints(points);
+    f.build();
+    for (int k = 0; k < 80; ++k) {
+      const int y = upward ? k : 79 - k;
+      for (int x = 0; x < 80; ++x) {
+        const Point at = reference.toWorld({x, y});
+        const double expected = std::max(0.0, std::min(full[y * 80 + x] - 1.4143 * res, radius));
+        ASSERT_EQ(f.distance(at), expected) << x << "," << y;
+      }
+    }
+  }
 }
 
 TEST(ObstacleField, TheScanReplacesMapCellsWhereItHasReturns) {

@@ -47,6 +47,11 @@ class Grid {
   // Distance (m) from each cell centre to the closest occupied cell centre (exact Euclidean,
   // Felzenszwalb-Huttenlocher).
   std::vector<float> distanceField() const;
+  // The same transform in its two passes, for a caller that reads only some rows: the columns' squared distances
+  // (cells^2 to the closest occupied cell of the column), then one row of the field from them.
+  std::vector<double> columnDistances() const;
+  bool anyOccupied() const;
+  void rowDistances(const std::vector<double>& columns, int y, float* out) const;
 
  private:
   int index(Cell c) const { return c.y * width_ + c.x; }

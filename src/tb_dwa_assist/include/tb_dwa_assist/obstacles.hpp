@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "tb_dwa_assist/geometry.hpp"
@@ -30,7 +32,7 @@ class ObstacleField {
     if (!grid_.inside(c)) return radius_;
     // The query point and the obstacle's edge are each up to half a cell diagonal from the cell centres the field
     // measures between: report the conservative (smaller) distance.
-    const double d = dist_[c.y * grid_.width() + c.x] - 1.4143 * grid_.resolution();
+    const double d = row(c.y)[c.x] - 1.4143 * grid_.resolution();
     return std::max(0.0, std::min(d, radius_));
   }
   // Unit vector pointing away from the closest obstacle at p (central differences); zero where the field is flat.
@@ -40,8 +42,20 @@ class ObstacleField {
 
  private:
   double raw(Cell c) const;
+  // Row y of the distance field, transformed the first time it is read: the arcs reach about half the window's
+  // rows, and the rows' envelopes are most of the transform's work.
+  const float* row(int y) const {
+    float* out = &dist_[static_cast<std::size_t>(y) * grid_.width()];
+    if (!row_done_[y]) {
+      grid_.rowDistances(columns_, y, out);
+      row_done_[y] = 1;
+    }
+    return out;
+  }
   Grid grid_;
-  std::vector<float> dist_;
+  std::vector<double> columns_;      // the transform's column pass (Grid::columnDistances)
+  mutable std::vector<float> dist_;  // the field's rows, as they are read
+  mutable std::vector<uint8_t> row_done_;
   double radius_;
   bool any_ = false;
 };
