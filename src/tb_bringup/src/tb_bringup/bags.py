@@ -45,11 +45,14 @@ class BagReport:
 
 # --- reading -----------------------------------------------------------------------------------------------------
 def bag_parts(path: str | Path) -> list[Path]:
-    """The files a bag is: itself, or what `rosbag record -O BAG --split` wrote (BAG_0.bag, BAG_1.bag, ..., the last
-    maybe still .active), in order."""
+    """The files a bag is: itself (BAG.active while `rosbag record -O BAG` still writes it), or what
+    `rosbag record -O BAG --split` wrote (BAG_0.bag, BAG_1.bag, ..., the last maybe still .active), in order."""
     path = Path(path)
     if path.exists():
         return [path]
+    active = path.with_name(path.name + ".active")
+    if active.exists():
+        return [active]
     pattern = re.compile(re.escape(path.stem) + r"_(\d+)\.bag(\.active)?")
     found = [(int(m[1]), p) for p in path.parent.glob(f"{path.stem}_*.bag*") if (m := pattern.fullmatch(p.name))]
     return [p for _, p in sorted(found)]

@@ -7,7 +7,7 @@ from rosbags.rosbag1 import Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from tb_bringup import analyze
-from tb_bringup.bags import BagError, read_episodes, write_episodes
+from tb_bringup.bags import BagError, bag_parts, read_episodes, write_episodes
 from tb_common.paths import share
 from tb_dql_agent.metrics import FIELDS, OPTIONAL_FIELDS
 
@@ -59,6 +59,17 @@ def test_a_split_bag_reads_as_one_under_its_name(tmp_path):
     assert got == rows and report.messages == 12
     with pytest.raises(BagError, match="no such bag"):
         read_episodes(tmp_path / "none.bag", FIELDS)
+
+
+def test_a_bag_still_recording_is_its_active_file(tmp_path):
+    # `rosbag record -O run.bag` writes run.bag.active until it closes; before its first close there is no run.bag
+    assert bag_parts(tmp_path / "run.bag") == []
+    write_episodes(tmp_path / "run.bag.active", _rows(2), stamps_ns=[10**9, 2 * 10**9])
+    assert bag_parts(tmp_path / "run.bag") == [tmp_path / "run.bag.active"]
+    got, _ = read_episodes(tmp_path / "run.bag", FIELDS)
+    assert got == _rows(2)
+    (tmp_path / "run.bag.active").rename(tmp_path / "run.bag")
+    assert bag_parts(tmp_path / "run.bag") == [tmp_path / "run.bag"]
 
 
 def test_a_bag_without_the_topic_names_what_it_has(tmp_path):
