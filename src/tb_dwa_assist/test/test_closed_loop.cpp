@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <optional>
 #include <random>
 #include <string>
@@ -125,6 +126,19 @@ Outcome driveHome(Pose2D start, unsigned seed, Point* end = nullptr, const Arbit
   return out;
 }
 
+// Each start, with seeds 0 and 1 of the scan noise, drives home without a contact.
+template <std::size_t N>
+void expectHomeFrom(const Pose2D (&starts)[N]) {
+  for (unsigned seed = 0; seed < 2; ++seed) {
+    for (const Pose2D& start : starts) {
+      const Outcome r = driveHome(start, seed);
+      EXPECT_TRUE(r.reached) << "seed " << seed << " from (" << start.x << ", " << start.y << ", " << start.yaw
+                             << "): " << r.str();
+      EXPECT_GT(r.min_body, 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 TEST(ClosedLoop, BehindTheArbiterAnExploringDqnNeverBringsTheLidarWithinTheCollisionTest) {
@@ -178,14 +192,7 @@ TEST(ClosedLoop, DrivesHomeFromWhereEpisodesEndAtWallEndsAndBesideTheParkedRobot
   // obstacle, and turning in place swings the LiDAR back in.
   const Pose2D starts[] = {{1.02, 1.37, -0.53}, {0.92, 1.35, -2.08}, {1.18, 1.27, -2.98},
                            {2.34, 0.5, 1.59},   {2.28, 0.45, 3.03},  {1.86, 1.71, -2.39}};
-  for (unsigned seed = 0; seed < 2; ++seed) {
-    for (const Pose2D& start : starts) {
-      const Outcome r = driveHome(start, seed);
-      EXPECT_TRUE(r.reached) << "seed " << seed << " from (" << start.x << ", " << start.y << ", " << start.yaw
-                             << "): " << r.str();
-      EXPECT_GT(r.min_body, 0.0);
-    }
-  }
+  expectHomeFrom(starts);
 }
 
 TEST(ClosedLoop, DrivesHomeOutOfThePocketBetweenTheParkedRobotAndTheTopWall) {
@@ -194,14 +201,7 @@ TEST(ClosedLoop, DrivesHomeOutOfThePocketBetweenTheParkedRobotAndTheTopWall) {
   // about 1 cm/s; driving home only the body must stay clear.
   const Pose2D starts[] = {
       {1.643, 2.020, -1.017}, {1.869, 1.835, 2.996}, {1.696, 2.003, -1.229}, {1.768, 2.033, -3.040}};
-  for (unsigned seed = 0; seed < 2; ++seed) {
-    for (const Pose2D& start : starts) {
-      const Outcome r = driveHome(start, seed);
-      EXPECT_TRUE(r.reached) << "seed " << seed << " from (" << start.x << ", " << start.y << ", " << start.yaw
-                             << "): " << r.str();
-      EXPECT_GT(r.min_body, 0.0);
-    }
-  }
+  expectHomeFrom(starts);
 }
 
 TEST(ClosedLoop, FollowingThePathAwayFromHomeIsNotStuck) {
