@@ -42,7 +42,7 @@ class ObstacleField {
 
  private:
   double raw(Cell c) const;
-  // Row y of the distance field, transformed the first time it is read: the arcs reach about half the window's
+  // Row y of the distance field, transformed the first time it is read: the arcs reach a fraction of the window's
   // rows, and the rows' envelopes are most of the transform's work.
   const float* row(int y) const {
     float* out = &dist_[static_cast<std::size_t>(y) * grid_.width()];
