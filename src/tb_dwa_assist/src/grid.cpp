@@ -49,26 +49,26 @@ constexpr double kFar = 1e12;
 std::vector<double> Grid::columnDistances() const {
   // Separable exact squared EDT (Felzenszwalb & Huttenlocher 2012), columns first: on a 0/1 grid the lower envelope
   // is the squared distance to the nearest occupied cell of the column (the intersections are exact half-integers),
-  // so two sweeps give the transform's values exactly. The downward sweep keeps its distances in f until the upward
-  // one takes the smaller.
+  // so two sweeps give the transform's values exactly. `run` counts the cells since the sweep's last occupied one;
+  // the first sweep's counts wait in f for the second's.
   const int w = width_, h = height_;
   std::vector<double> f(static_cast<size_t>(w) * h);
   const int none = std::numeric_limits<int>::max() / 4;
-  thread_local std::vector<int> below;
-  below.assign(w, none);
+  thread_local std::vector<int> run;
+  run.assign(w, none);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
-      below[x] = cells_[i] ? 0 : (y > 0 ? std::min(none, below[x] + 1) : none);
-      f[i] = below[x];
+      run[x] = cells_[i] ? 0 : (y > 0 ? std::min(none, run[x] + 1) : none);
+      f[i] = run[x];
     }
   }
-  below.assign(w, none);
+  run.assign(w, none);
   for (int y = h - 1; y >= 0; --y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
-      below[x] = cells_[i] ? 0 : std::min(none, below[x] + 1);
-      const int d = std::min(static_cast<int>(f[i]), below[x]);
+      run[x] = cells_[i] ? 0 : std::min(none, run[x] + 1);
+      const int d = std::min(static_cast<int>(f[i]), run[x]);
       f[i] = d >= none ? kFar : double(d) * d;
     }
   }

@@ -48,7 +48,8 @@ class Grid {
   // Felzenszwalb-Huttenlocher).
   std::vector<float> distanceField() const;
   // The same transform in its two passes, for a caller that reads only some rows: the columns' squared distances
-  // (cells^2 to the closest occupied cell of the column), then one row of the field from them.
+  // (cells^2 to the closest occupied cell of the column), then one row of the field from them (on a grid with an
+  // occupied cell: anyOccupied()).
   std::vector<double> columnDistances() const;
   bool anyOccupied() const;
   void rowDistances(const std::vector<double>& columns, int y, float* out) const;
