@@ -62,6 +62,10 @@ class TestFaults(unittest.TestCase):
         def episodes() -> int:
             return max((m.episode for m in metrics), default=0)
 
+        def moving_since(t0: float) -> list[float]:
+            with lock:
+                return [t for t, v, w in cmds if t > t0 and (v, w) != (0.0, 0.0)]
+
         self.assertTrue(wait(lambda: episodes() >= 2, 120), "training did not get to episode 2")
         publishers = dict(rosgraph.Master("/test_faults").getSystemState()[0])
         self.assertEqual(publishers.get("/cmd_vel"), ["/dwa_arbiter"], "the arbiter must be the only /cmd_vel source")
@@ -76,13 +80,16 @@ class TestFaults(unittest.TestCase):
             self.assertTrue(back, f"{victim} was not respawned")
             returned = time.monotonic()
             pids[victim] = node_pid(victim)
+            # Episodes alone do not show it: one of 100 steps takes about a second of wall time, so two can end (by
+            # max_steps, on the stops the robot is held with) before the restarted node lets it drive again.
             self.assertTrue(
-                wait(lambda r=reached: episodes() >= r + 2, 150), f"training did not go on after {victim} came back"
+                wait(lambda r=reached, t0=killed + grace: episodes() >= r + 2 and moving_since(t0), 150),
+                f"training did not go on after {victim} came back",
             )
+            # the robot is held until the node is back: the first moving command comes after its restart
+            resumed = moving_since(killed + grace)[0]
             with lock:
                 after = [(t, v, w) for t, v, w in cmds if t > killed + grace]
-                # the robot is held until the node is back: the first moving command comes after its restart
-                resumed = next(t for t, v, w in after if (v, w) != (0.0, 0.0))
                 held = [(v, w) for t, v, w in after if t < resumed]
                 still = [(x, y) for t, x, y in truth if killed + grace < t < resumed]
             self.assertGreater(resumed, returned, f"the robot moved again before {victim} was back")
