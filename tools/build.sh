@@ -15,8 +15,9 @@ if grep -q '^export PYTHONPATH=' "$cached" && ! grep -q "^export PYTHONPATH=.*$r
   source tools/env.sh
   catkin_make --force-cmake "${args[@]}"
 fi
-# Compile tb_slam's numba kernels into the cache now, not on a node's first scan (with the devel space that the
-# build just made: the environment sourced above may predate it).
+# Compile tb_slam's and the learner's numba kernels into the cache now, not on a node's first scan or update (with
+# the devel space that the build just made: the environment sourced above may predate it).
 # shellcheck disable=SC1091
 source tools/env.sh
 python -m tb_slam.warmup
+python -m tb_dql_agent.warmup

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
+from numba import njit
 from torch import nn
 
 from tb_dql_agent.network import QNetwork
@@ -156,7 +157,7 @@ class FlatNetworks:
 
 
 class Scratch:
-    """Buffers reused across updates of one shape: the gradients' flat rows and RMSprop's temporaries."""
+    """The gradients' flat rows, reused across updates of one shape."""
 
     def __init__(self) -> None:
         self.shape: tuple[int, ...] | None = None
@@ -165,7 +166,6 @@ class Scratch:
         if self.shape != shape:
             self.shape = shape
             self.grad = np.empty(shape, dtype=np.float32)
-            self.tmp = np.empty(shape, dtype=np.float32)
 
 
 def td_update(
@@ -242,23 +242,38 @@ def td_update(
     dz2.sum(1, out=gb2)
     np.matmul(_t(dq), h2, out=gw3)
     dq.sum(1, out=gb3)
-    _rmsprop(rule, q, square, scratch.grad, scratch.tmp)
+    _rmsprop(rule, q, square, scratch.grad)
     return losses
 
 
-def _rmsprop(rule: UpdateRule, p: np.ndarray, square: np.ndarray, grad: np.ndarray, tmp: np.ndarray) -> None:
+def _rmsprop(rule: UpdateRule, p: np.ndarray, square: np.ndarray, grad: np.ndarray) -> None:
     """torch.optim.RMSprop's step (no momentum, not centred), over every parameter of every network at once:
-    square = α·square + ((1 − α)·g)·g, p −= (lr·g) / (√square + ε), rounded in that order (grad is overwritten)."""
+    square = α·square + ((1 − α)·g)·g, p −= (lr·g) / (√square + ε), each operation rounded to float32 in that
+    order, as nine numpy passes over the arrays round it (test_fused), in one pass."""
+    for name, a in (("parameters", p), ("square_avg", square), ("gradients", grad)):
+        if not a.flags.c_contiguous:  # reshape would copy, and the step would be lost
+            raise ValueError(f"rmsprop: {name} must be one contiguous (K, P) array, got strides {a.strides}")
     alpha = np.float32(rule.alpha)
-    square *= alpha
-    np.multiply(grad, np.float32(1.0) - alpha, out=tmp)  # 1 − α in float32, as torch.optim has it
-    tmp *= grad
-    square += tmp
-    np.sqrt(square, out=tmp)
-    tmp += np.float32(rule.eps)
-    grad *= np.float32(rule.lr)
-    np.divide(grad, tmp, out=tmp)
-    p -= tmp
+    _rmsprop_kernel(
+        p.reshape(-1),
+        square.reshape(-1),
+        grad.reshape(-1),
+        alpha,
+        np.float32(1.0) - alpha,  # 1 − α in float32, as torch.optim has it
+        np.float32(rule.eps),
+        np.float32(rule.lr),
+    )
+
+
+# error_model="numpy": no zero-division check in the loop, which would keep LLVM from vectorising it (√square + ε
+# is never 0). Without fastmath nothing is fused or reordered, so every operation rounds as numpy's does.
+@njit(cache=True, error_model="numpy")
+def _rmsprop_kernel(p, square, grad, alpha, one_minus_alpha, eps, lr):  # pragma: no cover - compiled
+    for i in range(p.size):
+        g = grad[i]
+        s = square[i] * alpha + (g * one_minus_alpha) * g
+        square[i] = s
+        p[i] -= (g * lr) / (np.sqrt(s) + eps)
 
 
 class FusedUpdate:

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 
+from tb_dql_agent import fused as fused_module
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.config import LearnerConfig
 
@@ -80,3 +81,39 @@ def test_checkpoint_written_by_one_path_resumes_in_the_other():
     assert np.isclose(a, b, rtol=1e-5)
     for x, y in zip(fused.q.parameters(), plain.q.parameters(), strict=True):
         torch.testing.assert_close(x, y, rtol=1e-5, atol=1e-7)
+
+
+def _rmsprop_in_numpy_passes(rule, p, square, grad):
+    """The step as nine numpy passes over the arrays: what the one-pass kernel must round alike."""
+    alpha = np.float32(rule.alpha)
+    square *= alpha
+    tmp = grad * (np.float32(1.0) - alpha)
+    tmp *= grad
+    square += tmp
+    tmp = np.sqrt(square)
+    tmp += np.float32(rule.eps)
+    p -= (grad * np.float32(rule.lr)) / tmp
+
+
+@pytest.mark.parametrize("first", [True, False])
+def test_the_one_pass_rmsprop_rounds_as_numpy_passes(first):
+    """Bit for bit, over the magnitudes an update sees, the first step (square_avg 0) included."""
+    rng = np.random.default_rng(7)
+    shape = (3, 27_845)  # three networks' flat rows
+    p = rng.normal(scale=0.1, size=shape).astype(np.float32)
+    square = np.zeros(shape, np.float32) if first else rng.random(shape, dtype=np.float32) * np.float32(1e-3)
+    grad = (rng.normal(size=shape) * 10.0 ** rng.integers(-9, 1, size=shape)).astype(np.float32)
+    rule = fused_module.UpdateRule(0.99, False, False, False, alpha=0.9, eps=1e-6, lr=2.525e-4)
+    want_p, want_square = p.copy(), square.copy()
+    _rmsprop_in_numpy_passes(rule, want_p, want_square, grad.copy())
+    fused_module._rmsprop(rule, p, square, grad)
+    assert np.array_equal(square, want_square)
+    assert np.array_equal(p, want_p)
+
+
+def test_the_rmsprop_step_refuses_a_strided_array():
+    """A non-contiguous row would be stepped in a copy and the step lost: refused, naming the array."""
+    rule = fused_module.UpdateRule(0.99, False, False, False, alpha=0.9, eps=1e-6, lr=1e-3)
+    p = np.zeros((4, 10), np.float32)
+    with pytest.raises(ValueError, match="parameters must be one contiguous"):
+        fused_module._rmsprop(rule, p[:, ::2], np.zeros((4, 5), np.float32), np.ones((4, 5), np.float32))
