@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from tb_bringup import sweep
 from tb_bringup.blas import reexec_with_one_blas_thread
@@ -147,15 +148,34 @@ def resolve(args: argparse.Namespace) -> Variant:
     return variant
 
 
+def config_contents(path: str) -> object:
+    """The training config a protocol is held to: the file's contents, not its path, so that the same sweep goes
+    on from another checkout (a worktree, a moved clone, a cluster node)."""
+    try:
+        return yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError):
+        return None  # unreadable: only the same path then matches (a protocol.json written before the contents)
+
+
 def check_protocol(out: Path, protocol: dict) -> None:
-    """An output directory holds one protocol: runs of another are not mixed into its figure."""
+    """An output directory holds one protocol: runs of another are not mixed into its figure. `config` (the path)
+    is informative; `config_contents` is compared."""
     path = out / "protocol.json"
     if path.exists():
         saved = json.loads(path.read_text())
-        differ = sorted(k for k in set(saved) | set(protocol) if saved.get(k) != protocol.get(k))
+        if "config_contents" not in saved:  # written before the contents were recorded
+            saved["config_contents"] = config_contents(saved.get("config", ""))
+            if saved["config_contents"] is None and saved.get("config") == protocol.get("config"):
+                saved["config_contents"] = protocol.get("config_contents")
+        keys = (set(saved) | set(protocol)) - {"config"}
+        differ = sorted(k for k in keys if saved.get(k) != protocol.get(k))
         if differ:
-            was = ", ".join(f"{k} {saved.get(k)!r}" for k in differ)
-            now = ", ".join(f"{k} {protocol.get(k)!r}" for k in differ)
+
+            def describe(p: dict, k: str) -> str:
+                return f"the training config of {p.get('config')!r}" if k == "config_contents" else f"{k} {p.get(k)!r}"
+
+            was = ", ".join(describe(saved, k) for k in differ)
+            now = ", ".join(describe(protocol, k) for k in differ)
             raise ConfigError(f"{path}: {out} holds runs of {was}, not {now}; choose another --out")
         return
     out.mkdir(parents=True, exist_ok=True)
@@ -170,7 +190,13 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         variant = resolve(args)
         out = Path(args.out)
-        protocol = {"variant": variant.name, "noise": variant.noise, "train": variant.train, "config": args.config}
+        protocol = {
+            "variant": variant.name,
+            "noise": variant.noise,
+            "train": variant.train,
+            "config": args.config,
+            "config_contents": config_contents(args.config),
+        }
         population = sweep.population_size(args.population)
         sweep.check_executor(args.backend, args.address)
         runs = [(m, s) for s in range(args.seeds) for m in args.methods]

@@ -114,6 +114,17 @@ def test_fig4_writes_the_summary(tmp_path, capsys):
     # The same directory with another protocol is refused, the runs already there are not mixed with it.
     assert fig4_main([*args, "--noise", "none", "--out", str(out)]) == 2
     assert "holds runs of noise 'gazebo', not noise 'none'; choose another --out" in capsys.readouterr().err
+    # The same config from another checkout (a worktree, a moved clone) continues the sweep; other contents do not.
+    (tmp_path / "elsewhere").mkdir()
+    moved = tmp_path / "elsewhere" / "t.yaml"
+    moved.write_text(SMALL_TRAIN)
+    again = [a if a != str(tmp_path / "t.yaml") else str(moved) for a in args]
+    assert fig4_main([*again, "--methods", "static", "dynamic", "--out", str(out), "--plot-only"]) == 0
+    capsys.readouterr()
+    moved.write_text(SMALL_TRAIN.replace("target_update: 50", "target_update: 60"))
+    assert fig4_main([*again, "--methods", "static", "dynamic", "--out", str(out), "--plot-only"]) == 2
+    err = capsys.readouterr().err
+    assert f"holds runs of the training config of '{tmp_path / 't.yaml'}', not the training config of '{moved}'" in err
 
 
 def test_populations_write_what_runs_one_per_process_write(tmp_path):
