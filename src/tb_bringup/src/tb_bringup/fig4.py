@@ -157,6 +157,12 @@ def config_contents(path: str) -> object:
         return None  # unreadable: only the same path then matches (a protocol.json written before the contents)
 
 
+def _describe(protocol: dict, key: str) -> str:
+    if key == "config_contents":
+        return f"the training config of {protocol.get('config')!r}"
+    return f"{key} {protocol.get(key)!r}"
+
+
 def check_protocol(out: Path, protocol: dict) -> None:
     """An output directory holds one protocol: runs of another are not mixed into its figure. `config` (the path)
     is informative; `config_contents` is compared."""
@@ -170,12 +176,8 @@ def check_protocol(out: Path, protocol: dict) -> None:
         keys = (set(saved) | set(protocol)) - {"config"}
         differ = sorted(k for k in keys if saved.get(k) != protocol.get(k))
         if differ:
-
-            def describe(p: dict, k: str) -> str:
-                return f"the training config of {p.get('config')!r}" if k == "config_contents" else f"{k} {p.get(k)!r}"
-
-            was = ", ".join(describe(saved, k) for k in differ)
-            now = ", ".join(describe(protocol, k) for k in differ)
+            was = ", ".join(_describe(saved, k) for k in differ)
+            now = ", ".join(_describe(protocol, k) for k in differ)
             raise ConfigError(f"{path}: {out} holds runs of {was}, not {now}; choose another --out")
         return
     out.mkdir(parents=True, exist_ok=True)
