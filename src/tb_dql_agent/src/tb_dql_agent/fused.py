@@ -4,12 +4,13 @@ one network or for K networks at once (population training).
 At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch,
 torch.optim's bookkeeping and even torch's per-op dispatch cost more than the arithmetic. This is the same
 computation in plain numpy on views of the torch tensors: forward, TD target, backward through the three layers
-and dropout, RMSprop. It reads and writes the very parameters and the optimizer's state (`square_avg`, `step`) that
-the autograd path uses, so checkpoints, resume and the target sync do not know which path ran.
+and dropout; RMSprop is one compiled pass (numba) that rounds as numpy's operations would. It reads and writes
+the very parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints,
+resume and the target sync do not know which path ran.
 
 The K networks of `td_update` live in flat (K, P) arrays (`FlatNetworks`), every torch parameter and RMSprop
-state tensor a view of its row, so that RMSprop is a handful of operations over all parameters of all networks
-instead of five per tensor. One agent is K = 1; a population member's step is the single run's step, since numpy's
+state tensor a view of its row, so that RMSprop is one pass over all parameters of all networks instead of
+five operations per tensor. One agent is K = 1; a population member's step is the single run's step, since numpy's
 stacked matmul runs the same BLAS product for each member.
 """
 
