@@ -25,7 +25,8 @@ target_compile_options(tb_dwa_core PRIVATE -Werror -Wpedantic -Wshadow -Wconvers
 target_compile_options(tb_dwa_core PRIVATE -fno-semantic-interposition)
 
 # The node and its message and parameter translations: ROS-side, kept out of the core.
-add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/sensor_inputs.cpp src/tf_poses.cpp)
+add_executable(dwa_arbiter src/dwa_arbiter_node.cpp src/ros_conversions.cpp src/sensor_inputs.cpp src/tf_poses.cpp
+                           src/decision_outputs.cpp)
 target_include_directories(dwa_arbiter PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(dwa_arbiter tb_dwa_core ${catkin_LIBRARIES})
 add_dependencies(dwa_arbiter ${catkin_EXPORTED_TARGETS})

@@ -1,9 +1,8 @@
 // dwa_arbiter: passes the DQN's command through, or the DWA's when the closest obstacle is within the takeover
 // distance (paper §3.4, Fig. 3b); drives the robot home between episodes. Here: topics, tf and the action; the sensors
-// and the lockstep wait are sensor_inputs, messages and parameters are translated in ros_conversions, and the policy
-// is the tb_dwa_core library.
+// and the lockstep wait are sensor_inputs, what a decision publishes is decision_outputs, messages and parameters are
+// translated in ros_conversions, and the policy is the tb_dwa_core library.
 #include <actionlib/server/simple_action_server.h>
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -16,6 +15,7 @@
 #include <optional>
 
 #include "tb_dwa_assist/arbitration.hpp"
+#include "tb_dwa_assist/decision_outputs.hpp"
 #include "tb_dwa_assist/params.hpp"
 #include "tb_dwa_assist/ros_conversions.hpp"
 #include "tb_dwa_assist/sensor_inputs.hpp"
@@ -30,11 +30,8 @@ class Arbiter {
         p_(params),
         poses_({params.map_frame, params.odom_frame, params.base_frame, params.sensor_timeout}),
         core_(params),
-        sensors_(nh, p_, mutex_) {
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
-    state_pub_ = nh.advertise<tb_msgs::ArbiterState>("dwa/state", 20);
-    candidates_pub_ = nh.advertise<tb_msgs::DwaCandidates>("dwa/candidates", 5);
-    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
+        sensors_(nh, p_, mutex_),
+        out_(nh, p_) {
     ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     map_sub_ = nh.subscribe("map", 1, &Arbiter::onMap, this);
     scan_sub_ = nh.subscribe("scan", 5, &Arbiter::onScan, this, fast);
@@ -86,7 +83,7 @@ class Arbiter {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!person_.estop(m.data)) return;
     ROS_WARN("dwa_arbiter: e-stop %s", m.data ? "pressed: holding the robot still" : "released");
-    if (m.data) cmd_pub_.publish(geometry_msgs::Twist());  // at once, not at the next command
+    if (m.data) out_.command(geometry_msgs::Twist());  // at once, not at the next command
   }
 
   void onTeleop(const geometry_msgs::Twist& t) {
@@ -95,7 +92,7 @@ class Arbiter {
       ROS_INFO("dwa_arbiter: teleop drives; the episode is held (%.1f s after its last command)", p_.teleop_timeout);
     // On a robot at once; in lockstep every /cmd_vel steps the simulator, so only in answer to the DQN's commands.
     if (!p_.sync_to_clock && !person_.estopped())
-      cmd_pub_.publish(tb::twist(tb::holdOf(person_.at(wallNow()), p_.teleop_timeout)->cmd));
+      out_.command(tb::twist(tb::holdOf(person_.at(wallNow()), p_.teleop_timeout)->cmd));
   }
 
   void onGoal(const geometry_msgs::PoseStampedConstPtr& g) {
@@ -143,7 +140,6 @@ class Arbiter {
                            tb::holdOf(person_.at(wallNow()), p_.teleop_timeout));
   }
   static double wallNow() { return ros::WallTime::now().toSec(); }
-  ros::Time scanStampOrNow() const { return sensors_.scanStamp().isZero() ? ros::Time::now() : sensors_.scanStamp(); }
 
   // The robot's pose at the latest scan's time (tf waits without the mutex: the scan's node may need it meanwhile).
   std::optional<tb::Pose2D> poseAtScan(std::string* why) {
@@ -155,28 +151,9 @@ class Arbiter {
     return poses_.robotPose(why, at);
   }
 
-  // The decision as /cmd_vel and dwa/state, and for views (live_view, bags) every arc the DWA scored with its
-  // terms, as Nav2's DWB publishes critic scores.
   void publish(const tb::Decision& d, tb_msgs::ArbiterState& state, const std::optional<tb::Pose2D>& pose = {}) {
-    if (d.assist && d.assist->no_path)
-      ROS_WARN_THROTTLE(5.0, "dwa_arbiter: no path to (%.2f, %.2f); steering straight", d.assist->steered.x,
-                        d.assist->steered.y);
-    if (state.header.stamp.isZero()) state.header.stamp = scanStampOrNow();
-    if (d.assist && d.assist->plan && pose && candidates_pub_.getNumSubscribers() > 0) {
-      std_msgs::Header header;
-      header.stamp = state.header.stamp;
-      header.frame_id = p_.map_frame;
-      candidates_pub_.publish(tb::candidatesMessage(*pose, d.assist->steered, *d.assist->plan, p_.dwa.horizon, header));
-    }
-    tb::fillState(state, d, core_);
-    cmd_pub_.publish(state.cmd);
-    state_pub_.publish(state);
-    // /diagnostics on each change of level or message, and once a second (wall) otherwise.
-    diagnostic_msgs::DiagnosticArray array;
-    array.status.push_back(tb::diagnosticStatus(d, core_));
-    if (!diagnostics_due_.due(array.status.back().level, array.status.back().message, wallNow())) return;
-    array.header.stamp = ros::Time::now();
-    diagnostics_pub_.publish(array);
+    const ros::Time scan = sensors_.scanStamp();
+    out_.publish(d, state, pose, core_, scan.isZero() ? ros::Time::now() : scan, wallNow());
   }
 
   // --- drive home ------------------------------------------------------------------------------------------------
@@ -237,13 +214,12 @@ class Arbiter {
   const tb::ArbiterParams p_;
   tb::TfPoses poses_;
   std::unique_ptr<actionlib::SimpleActionServer<tb_msgs::DriveHomeAction>> action_;
-  ros::Publisher cmd_pub_, state_pub_, candidates_pub_, diagnostics_pub_;
   ros::Subscriber map_sub_, scan_sub_, goal_sub_, dqn_sub_, estop_sub_, teleop_sub_;
   std::mutex mutex_;  // guards everything below but driving_home_
   tb::Arbitration core_;
   tb::SensorInputs sensors_;
-  tb::PersonInputs person_;  // e_stop and teleop
-  tb::ChangeGate diagnostics_due_;
+  tb::DecisionOutputs out_;
+  tb::PersonInputs person_;   // e_stop and teleop
   ros::Time used_scan_;       // stamp of the scan the last decision was made on
   bool time_jumped_ = false;  // a scan went back in time since the drive home started
   std::atomic<bool> driving_home_{false};
