@@ -2,10 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
 namespace tb_dwa_assist {
+
+double shortestDecimal(float value) {
+  if (!std::isfinite(value)) return value;
+  char text[32];
+  for (int digits = 1; digits <= 9; ++digits) {  // 9 significant digits always read back as the same float
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(value));
+    if (std::strtof(text, nullptr) == value) return std::strtod(text, nullptr);
+  }
+  return value;
+}
 
 Grid::Grid(int width, int height, double resolution, Point origin)
     : width_(width), height_(height), resolution_(resolution), origin_(origin) {

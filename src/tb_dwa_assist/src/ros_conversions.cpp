@@ -52,8 +52,9 @@ Grid gridOf(const nav_msgs::OccupancyGrid& m, const ArbiterParams& p) {
   const auto& o = m.info.origin;
   if (std::abs(tf2::getYaw(o.orientation)) > 1e-6)
     throw std::invalid_argument("map: rotated origins are not supported");
-  return Grid::fromOccupancy(static_cast<int>(m.info.width), static_cast<int>(m.info.height), m.info.resolution,
-                             {o.position.x, o.position.y}, m.data, p.occupied_threshold, p.unknown_cells);
+  return Grid::fromOccupancy(static_cast<int>(m.info.width), static_cast<int>(m.info.height),
+                             shortestDecimal(m.info.resolution), {o.position.x, o.position.y}, m.data,
+                             p.occupied_threshold, p.unknown_cells);
 }
 
 ScanView scanView(const sensor_msgs::LaserScan& s) {

@@ -11,6 +11,23 @@
 
 using namespace tb_dwa_assist;
 
+TEST(Grid, ShortestDecimalOfAFloat32) {
+  EXPECT_EQ(shortestDecimal(0.05f), 0.05);  // not 0.0500000007, the float widened
+  EXPECT_EQ(shortestDecimal(0.025f), 0.025);
+  EXPECT_EQ(shortestDecimal(0.1f), 0.1);
+  EXPECT_EQ(shortestDecimal(1.0f), 1.0);
+  EXPECT_EQ(shortestDecimal(1.0f / 3.0f), 0.33333334);
+  EXPECT_NE(static_cast<double>(0.05f), 0.05);
+  // Whatever the value, the decimal reads back as the same float, and no shorter one does.
+  for (float v : {0.05f, 0.0125f, 3.14159274f, 1e-7f, 123456.789f, 7.5e8f, 0.3f}) {
+    const double d = shortestDecimal(v);
+    EXPECT_EQ(static_cast<float>(d), v) << v;
+    EXPECT_LE(std::abs(d - static_cast<double>(v)), std::abs(static_cast<double>(v)) * 1e-7) << v;
+  }
+  EXPECT_TRUE(std::isnan(shortestDecimal(std::nanf(""))));
+  EXPECT_EQ(shortestDecimal(INFINITY), INFINITY);
+}
+
 TEST(Grid, FromOccupancyAndUnknownPolicy) {
   const std::vector<int8_t> data{0, 100, -1, 50};
   const Grid free_unknown = Grid::fromOccupancy(2, 2, 0.1, {0, 0}, data, 65, UnknownPolicy::kFree);

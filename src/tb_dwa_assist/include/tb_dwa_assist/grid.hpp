@@ -12,6 +12,12 @@ namespace tb_dwa_assist {
 
 enum class UnknownPolicy { kFree, kOccupied };
 
+// The shortest decimal that reads back as `value`, as a double: a float32 field (nav_msgs/MapMetaData's resolution)
+// holding 0.05 gives 0.05, not 0.0500000007, the value the map's YAML and every other reader (tb_slam, the in-process
+// runs) mean. Cell centres computed with the widened float drift by its rounding, and a tie between two A* paths
+// then breaks the other way.
+double shortestDecimal(float value);
+
 struct Cell {
   int x = 0;
   int y = 0;
