@@ -3,8 +3,9 @@ one network or for K networks at once (population training).
 
 At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch,
 torch.optim's bookkeeping and even torch's per-op dispatch cost more than the arithmetic. This is the same
-computation in plain numpy on views of the torch tensors: forward, TD target, backward through the three layers
-and dropout; RMSprop is one compiled pass (numba) that rounds as numpy's operations would. It reads and writes
+computation on views of the torch tensors: forward, TD target, backward through the three layers and dropout. The
+matrix products are numpy's (OpenBLAS); everything between them, and RMSprop, is a few compiled passes (numba) that
+round each operation as numpy's operations one by one would, with none of their per-call cost. It reads and writes
 the very parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints,
 resume and the target sync do not know which path ran.
 
@@ -60,9 +61,10 @@ def dropout_masks(generators: Sequence[torch.Generator], out: np.ndarray, keep: 
     """Fill out[k] from generators[k] with an inverted-dropout mask, 1 / keep with probability keep and 0 otherwise,
     drawn as torch's CPU dropout draws it (bernoulli_(keep) on the activations' shape): a run keeps the random
     stream, and the numbers, it had when torch's global generator drew its masks."""
-    masks = torch.from_numpy(out)
-    for generator, member in zip(generators, masks, strict=True):
-        member.bernoulli_(keep, generator=generator)
+    if len(generators) != out.shape[0]:
+        raise ValueError(f"dropout masks: {len(generators)} generators for {out.shape[0]} members")
+    for generator, member in zip(generators, out, strict=True):  # numpy rows: iterating a tensor unbinds it
+        torch.from_numpy(member).bernoulli_(keep, generator=generator)
     out /= np.float32(keep)
     return out
 
@@ -158,15 +160,39 @@ class FlatNetworks:
 
 
 class Scratch:
-    """The gradients' flat rows, reused across updates of one shape."""
+    """The update's intermediate arrays, reused across updates of one shape."""
 
     def __init__(self) -> None:
         self.shape: tuple[int, ...] | None = None
+        self._arrays: dict[str, np.ndarray] = {}
 
     def ready(self, shape: tuple[int, ...]) -> None:
         if self.shape != shape:
             self.shape = shape
             self.grad = np.empty(shape, dtype=np.float32)
+
+    def array(self, name: str, shape: tuple[int, ...], dtype: type = np.float32) -> np.ndarray:
+        a = self._arrays.get(name)
+        if a is None or a.shape != shape or a.dtype != dtype:
+            a = self._arrays[name] = np.empty(shape, dtype=dtype)
+        return a
+
+
+def _forward_into(layers: Layers, x: np.ndarray, scratch: Scratch, name: str) -> np.ndarray:
+    """forward() of K networks on x (K, B, D), into the scratch arrays `name`*."""
+    w1, b1, w2, b2, w3, b3 = layers
+    k, rows = x.shape[0], x.shape[1]
+    hidden = (k, rows, w1.shape[1])
+    z1, h1 = scratch.array(name + "z1", hidden), scratch.array(name + "h1", hidden)
+    np.matmul(x, _t(w1), out=z1)
+    _bias_relu(z1, _dense(b1), h1, _NO_MASK, False)
+    z2, h2 = scratch.array(name + "z2", (k, rows, w2.shape[1])), scratch.array(name + "h2", (k, rows, w2.shape[1]))
+    np.matmul(h1, _t(w2), out=z2)
+    _bias_relu(z2, _dense(b2), h2, _NO_MASK, False)
+    values = scratch.array(name + "q", (k, rows, w3.shape[1]))
+    np.matmul(h2, _t(w3), out=values)
+    _add_bias(values, _dense(b3))
+    return values
 
 
 def td_update(
@@ -182,69 +208,183 @@ def td_update(
 ) -> np.ndarray:
     """One TD step of K networks, in place on q and square (flat (K, P) rows, Layout); target is read only.
     batch: obs (K, B, D), action (K, B), reward, next_obs, done. mask: (K, B, H) dropout masks or None.
-    online (K,): bootstrap from the online network (ROBOTIS's first target_update steps). Returns the K losses."""
+    online (K,): bootstrap from the online network (ROBOTIS's first target_update steps). Returns the K losses.
+
+    The products are numpy's (OpenBLAS) calls; what lies between them (bias, ReLU, dropout, the TD target, the
+    loss's gradient, the ReLUs' gradients, the bias gradients) is a few compiled passes that round every operation
+    as numpy's separate operations round it (test_fused compares the two bit for bit)."""
     scratch = scratch or Scratch()
     scratch.ready(q.shape)
     obs, action, reward, next_obs, done = batch
+    k, rows = obs.shape[0], obs.shape[1]
     q_layers, target_layers = layout.views(q), layout.views(target)
-    next_values = forward(target_layers, next_obs)
-    if online.any():
-        next_values = np.where(online[:, None, None], forward(q_layers, next_obs), next_values)
-    if rule.double_dqn:  # the online network picks, the bootstrap network values (eval mode)
-        best = forward(q_layers, next_obs).argmax(axis=-1)
-        next_q = np.take_along_axis(next_values, best[..., None], -1)[..., 0]
-    else:
-        next_q = next_values.max(axis=-1)
-    wanted_q = reward + np.float32(rule.gamma) * (np.float32(1.0) - done) * next_q
     w1, b1, w2, b2, w3, b3 = q_layers
-    z1 = obs @ _t(w1)
-    z1 += _bias(b1)
-    h1 = np.maximum(z1, 0.0)
-    z2 = h1 @ _t(w2)
-    z2 += _bias(b2)
-    h2 = np.maximum(z2, 0.0)
-    if mask is not None:
-        h2 *= mask
-    q_values = h2 @ _t(w3)
-    q_values += _bias(b3)
-    chosen = action[..., None]
-    if rule.all_outputs:
-        wanted = forward(q_layers, obs)
-        np.put_along_axis(wanted, chosen, wanted_q[..., None], -1)
-        error = q_values - wanted
-    else:
-        error = np.take_along_axis(q_values, chosen, -1)[..., 0] - wanted_q
-    n = error[0].size
+    next_values = _forward_into(target_layers, next_obs, scratch, "t")
+    use_online = bool(online.any())
+    online_values = _forward_into(q_layers, next_obs, scratch, "n") if use_online or rule.double_dqn else next_values
+    wanted_q = scratch.array("wanted_q", (k, rows))
+    _td_target(next_values, online_values, online, rule.double_dqn, reward, done, np.float32(rule.gamma), wanted_q)
+    hidden = (k, rows, w1.shape[1])
+    z1, h1 = scratch.array("z1", hidden), scratch.array("h1", hidden)
+    np.matmul(obs, _t(w1), out=z1)
+    _bias_relu(z1, _dense(b1), h1, _NO_MASK, False)
+    z2, h2 = scratch.array("z2", hidden), scratch.array("h2", hidden)
+    np.matmul(h1, _t(w2), out=z2)
+    _bias_relu(z2, _dense(b2), h2, _NO_MASK if mask is None else mask, mask is not None)
+    q_values = scratch.array("q", (k, rows, w3.shape[1]))
+    np.matmul(h2, _t(w3), out=q_values)
+    # eval-mode values of obs (no dropout): the targets of the outputs other than the action's
+    wanted = _forward_into(q_layers, obs, scratch, "o") if rule.all_outputs else q_values
+    outputs = q_values.shape[2] if rule.all_outputs else 1
+    errors = scratch.array("error", (k, rows, outputs))
+    dq = scratch.array("dq", q_values.shape)
+    n = rows * outputs
+    scale = np.float32(2.0 / n)
+    _td_error(
+        q_values, _dense(b3), action, wanted_q, wanted, rule.all_outputs, rule.huber, np.float32(n), scale, errors, dq
+    )
+    error = errors if rule.all_outputs else errors[..., 0]
     member_axes = tuple(range(1, error.ndim))
     if rule.huber:
         absolute = np.abs(error)
         losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=member_axes)
-        g = np.clip(error, -1.0, 1.0) / np.float32(n)
     else:  # each member's squared error as one BLAS dot, as for a run alone
-        flat = error.reshape(error.shape[0], -1)
-        losses = np.array([float(e @ e) / n for e in flat])
-        g = error * np.float32(2.0 / n)
-    if rule.all_outputs:
-        dq = g
-    else:
-        dq = np.zeros_like(q_values)
-        np.put_along_axis(dq, chosen, g[..., None], -1)
-    dz2 = dq @ w3
-    dz2 *= z2 > 0
-    if mask is not None:
-        dz2 *= mask
-    dz1 = dz2 @ w2
-    dz1 *= z1 > 0
+        losses = np.array([float(e @ e) / n for e in error.reshape(k, -1)])
+    dz2 = scratch.array("dz2", hidden)
+    np.matmul(dq, w3, out=dz2)
+    dz1 = scratch.array("dz1", hidden)
     gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(scratch.grad)
+    _relu_grad(dz2, z2, _NO_MASK if mask is None else mask, mask is not None)
+    np.matmul(dz2, w2, out=dz1)
     # A contiguous dz1ᵀ: BLAS takes the 64 × 364 product of a transposed operand at two thirds of the speed
-    np.matmul(np.ascontiguousarray(_t(dz1)), obs, out=gw1)
-    dz1.sum(1, out=gb1)
+    dz1_t = scratch.array("dz1_t", (k, w1.shape[1], rows))
+    sums = [scratch.array(f"gb{i}", g.shape) for i, g in enumerate((gb1, gb2, gb3))]
+    _first_layer_grad(dz1, z1, dz1_t, *sums, dz2, dq)
+    for grad, total in zip((gb1, gb2, gb3), sums, strict=True):
+        grad[...] = total
+    np.matmul(dz1_t, obs, out=gw1)
     np.matmul(_t(dz2), h1, out=gw2)
-    dz2.sum(1, out=gb2)
     np.matmul(_t(dq), h2, out=gw3)
-    dq.sum(1, out=gb3)
     _rmsprop(rule, q, square, scratch.grad)
     return losses
+
+
+def _dense(a: np.ndarray) -> np.ndarray:
+    """A (K, n) view of the flat rows as one contiguous array: the kernels' loops vectorise only over those."""
+    return np.ascontiguousarray(a)
+
+
+# The kernels below reproduce numpy's results exactly: float32 throughout, every operation in numpy's order, no
+# fastmath (nothing fused or reordered); np.maximum(x, 0.0) is x for x > 0 or NaN, else +0.0; a multiplication
+# by a boolean mask is a multiplication by 1.0 or 0.0 (signed zeros as numpy's); a sum over the batch axis adds the
+# rows in order, as numpy's reduction over a non-contiguous axis does.
+_NO_MASK = np.ones((1, 1, 1), dtype=np.float32)
+
+
+@njit(cache=True, error_model="numpy")
+def _bias_relu(z, b, h, mask, masked):  # pragma: no cover - compiled
+    """z += b (per member); h = max(z, 0), times the dropout mask when masked."""
+    for k in range(z.shape[0]):
+        for i in range(z.shape[1]):
+            for j in range(z.shape[2]):
+                v = z[k, i, j] + b[k, j]
+                z[k, i, j] = v
+                r = v if (v > 0.0 or v != v) else np.float32(0.0)
+                h[k, i, j] = r * mask[k, i, j] if masked else r
+
+
+@njit(cache=True, error_model="numpy")
+def _add_bias(z, b):  # pragma: no cover - compiled
+    for k in range(z.shape[0]):
+        for i in range(z.shape[1]):
+            for j in range(z.shape[2]):
+                z[k, i, j] = z[k, i, j] + b[k, j]
+
+
+@njit(cache=True, error_model="numpy")
+def _td_target(target_values, online_values, online, double_dqn, reward, done, gamma, out):  # pragma: no cover
+    """reward + γ·(1 − done)·Q'(s', a*): the bootstrap network's values (the online network's for `online`
+    members), at their maximum, or at the online network's first argmax (double DQN)."""
+    actions = target_values.shape[2]
+    for k in range(target_values.shape[0]):
+        values = online_values if online[k] else target_values
+        for i in range(target_values.shape[1]):
+            if double_dqn:
+                best, top = 0, online_values[k, i, 0]
+                for a in range(1, actions):  # numpy's argmax: the first maximum, or the first NaN
+                    if top != top:
+                        break
+                    v = online_values[k, i, a]
+                    if v > top or v != v:
+                        best, top = a, v
+                next_q = values[k, i, best]
+            else:
+                next_q = values[k, i, 0]
+                for a in range(1, actions):  # numpy's max propagates NaN
+                    v = values[k, i, a]
+                    if v > next_q or v != v:
+                        next_q = v
+                    if next_q != next_q:
+                        break
+            out[k, i] = reward[k, i] + (gamma * (np.float32(1.0) - done[k, i])) * next_q
+
+
+@njit(cache=True, error_model="numpy")
+def _td_error(q_values, b, action, wanted_q, wanted, all_outputs, huber, n, scale, error, dq):  # pragma: no cover
+    """q_values += b; the error of the action's value (error[..., 0]) or of every output (the others against
+    `wanted`), and the loss's gradient dq: clip(error, ±1) / n (Huber) or error · scale (squared error, 2 / n)."""
+    for k in range(q_values.shape[0]):
+        for i in range(q_values.shape[1]):
+            chosen = action[k, i]
+            for a in range(q_values.shape[2]):
+                v = q_values[k, i, a] + b[k, a]
+                q_values[k, i, a] = v
+                if all_outputs:
+                    e = v - (wanted_q[k, i] if a == chosen else wanted[k, i, a])
+                    error[k, i, a] = e
+                elif a == chosen:
+                    e = v - wanted_q[k, i]
+                    error[k, i, 0] = e
+                else:
+                    dq[k, i, a] = np.float32(0.0)
+                    continue
+                if huber:
+                    g = e
+                    if e < -1.0:
+                        g = np.float32(-1.0)
+                    elif e > 1.0:
+                        g = np.float32(1.0)
+                    dq[k, i, a] = g / n
+                else:
+                    dq[k, i, a] = e * scale
+
+
+@njit(cache=True, error_model="numpy")
+def _relu_grad(dz, z, mask, masked):  # pragma: no cover - compiled
+    """dz *= (z > 0), then *= the dropout mask when masked."""
+    for k in range(dz.shape[0]):
+        for i in range(dz.shape[1]):
+            for j in range(dz.shape[2]):
+                g = dz[k, i, j] * (np.float32(1.0) if z[k, i, j] > 0.0 else np.float32(0.0))
+                dz[k, i, j] = g * mask[k, i, j] if masked else g
+
+
+@njit(cache=True, error_model="numpy")
+def _first_layer_grad(dz1, z1, dz1_t, gb1, gb2, gb3, dz2, dq):  # pragma: no cover - compiled
+    """dz1 *= (z1 > 0) into its transpose dz1_t; the three bias gradients, each the sum of its rows in order."""
+    for k in range(dz1.shape[0]):
+        gb1[k, :] = np.float32(0.0)
+        gb2[k, :] = np.float32(0.0)
+        gb3[k, :] = np.float32(0.0)
+        for i in range(dz1.shape[1]):
+            for j in range(dz1.shape[2]):
+                g = dz1[k, i, j] * (np.float32(1.0) if z1[k, i, j] > 0.0 else np.float32(0.0))
+                dz1_t[k, j, i] = g
+                gb1[k, j] += g
+            for j in range(dz2.shape[2]):
+                gb2[k, j] += dz2[k, i, j]
+            for j in range(dq.shape[2]):
+                gb3[k, j] += dq[k, i, j]
 
 
 def _rmsprop(rule: UpdateRule, p: np.ndarray, square: np.ndarray, grad: np.ndarray) -> None:

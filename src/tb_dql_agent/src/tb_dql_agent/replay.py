@@ -81,15 +81,18 @@ class ReplayBuffer:
                 self.done[idx],
             )
         obs, action, reward, next_obs, done = out
+        # mode="clip": every index is in range by construction, and take's default mode ("raise") writes into a
+        # temporary first and then copies it to `out`
+        following = self.next_slot.take(idx, mode="clip")
         if self.obs.dtype == obs.dtype:
-            np.take(self.obs, idx, axis=0, out=obs)
-            np.take(self.obs, self.next_slot[idx], axis=0, out=next_obs)
+            self.obs.take(idx, axis=0, out=obs, mode="clip")
+            self.obs.take(following, axis=0, out=next_obs, mode="clip")
         else:  # float16 storage: cast while copying
             obs[...] = self.obs[idx]
-            next_obs[...] = self.obs[self.next_slot[idx]]
-        np.take(self.action, idx, out=action)
-        np.take(self.reward, idx, out=reward)
-        np.take(self.done, idx, out=done)
+            next_obs[...] = self.obs[following]
+        self.action.take(idx, out=action, mode="clip")
+        self.reward.take(idx, out=reward, mode="clip")
+        self.done.take(idx, out=done, mode="clip")
         return out
 
     def state_dict(self) -> dict:

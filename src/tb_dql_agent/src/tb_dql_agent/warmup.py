@@ -1,4 +1,4 @@
-"""Compile the learner's numba kernel into the cache ahead of time (tools/build.sh runs this), so that an agent
+"""Compile the learner's numba kernels into the cache ahead of time (tools/build.sh runs this), so that an agent
 node's first gradient step in realtime does not stall for the compilation."""
 
 from __future__ import annotations
@@ -12,10 +12,14 @@ from tb_dql_agent import fused
 
 def main() -> None:
     started = time.monotonic()
-    rule = fused.UpdateRule(0.99, False, False, False, alpha=0.9, eps=1e-6, lr=1e-3)
-    p, square, grad = np.zeros((1, 8), np.float32), np.zeros((1, 8), np.float32), np.ones((1, 8), np.float32)
-    fused._rmsprop(rule, p, square, grad)
-    print(f"tb_dql_agent: numba kernel ready in {time.monotonic() - started:.1f} s")
+    # one update of a tiny network: the kernels' argument types do not depend on the sizes
+    rule = fused.UpdateRule(0.99, True, False, False, alpha=0.9, eps=1e-6, lr=1e-3)
+    layout = fused.Layout([(4, 8), (4,), (4, 4), (4,), (5, 4), (5,)])
+    q, target, square = (np.zeros((1, layout.size), np.float32) for _ in range(3))
+    obs = np.ones((1, 2, 8), np.float32)
+    batch = (obs, np.zeros((1, 2), np.int64), np.ones((1, 2), np.float32), obs, np.zeros((1, 2), np.float32))
+    fused.td_update(rule, layout, q, target, square, batch, np.ones((1, 2, 4), np.float32), np.zeros(1, bool))
+    print(f"tb_dql_agent: numba kernels ready in {time.monotonic() - started:.1f} s")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ import torch
 from tb_dql_agent import fused as fused_module
 from tb_dql_agent.agent import DQNAgent
 from tb_dql_agent.config import LearnerConfig
+from tb_dql_agent.network import QNetwork
 
 
 def _batch(rng, n=64, dim=364):
@@ -109,6 +110,120 @@ def test_the_one_pass_rmsprop_rounds_as_numpy_passes(first):
     fused_module._rmsprop(rule, p, square, grad)
     assert np.array_equal(square, want_square)
     assert np.array_equal(p, want_p)
+
+
+def _td_update_in_numpy_ops(rule, layout, q, target, square, batch, mask, online):
+    """The update as numpy's operations one by one (the kernels' reference): forward, TD target, loss, backward,
+    then the RMSprop step; returns the losses and the gradients."""
+    t, bias = (lambda a: np.swapaxes(a, -1, -2)), (lambda b: b[:, None, :])
+
+    def forward(layers, x):
+        w1, b1, w2, b2, w3, b3 = layers
+        h = np.maximum(x @ t(w1) + bias(b1), 0.0)
+        h = np.maximum(h @ t(w2) + bias(b2), 0.0)
+        return h @ t(w3) + bias(b3)
+
+    obs, action, reward, next_obs, done = batch
+    q_layers, target_layers = layout.views(q), layout.views(target)
+    next_values = forward(target_layers, next_obs)
+    if online.any():
+        next_values = np.where(online[:, None, None], forward(q_layers, next_obs), next_values)
+    if rule.double_dqn:
+        best = forward(q_layers, next_obs).argmax(axis=-1)
+        next_q = np.take_along_axis(next_values, best[..., None], -1)[..., 0]
+    else:
+        next_q = next_values.max(axis=-1)
+    wanted_q = reward + np.float32(rule.gamma) * (np.float32(1.0) - done) * next_q
+    w1, b1, w2, b2, w3, b3 = q_layers
+    z1 = obs @ t(w1) + bias(b1)
+    h1 = np.maximum(z1, 0.0)
+    z2 = h1 @ t(w2) + bias(b2)
+    h2 = np.maximum(z2, 0.0)
+    if mask is not None:
+        h2 *= mask
+    q_values = h2 @ t(w3) + bias(b3)
+    chosen = action[..., None]
+    if rule.all_outputs:
+        wanted = forward(q_layers, obs)
+        np.put_along_axis(wanted, chosen, wanted_q[..., None], -1)
+        error = q_values - wanted
+    else:
+        error = np.take_along_axis(q_values, chosen, -1)[..., 0] - wanted_q
+    n = error[0].size
+    axes = tuple(range(1, error.ndim))
+    if rule.huber:
+        absolute = np.abs(error)
+        losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=axes)
+        g = np.clip(error, -1.0, 1.0) / np.float32(n)
+    else:
+        losses = np.array([float(e @ e) / n for e in error.reshape(error.shape[0], -1)])
+        g = error * np.float32(2.0 / n)
+    if rule.all_outputs:
+        dq = g
+    else:
+        dq = np.zeros_like(q_values)
+        np.put_along_axis(dq, chosen, g[..., None], -1)
+    dz2 = dq @ w3
+    dz2 *= z2 > 0
+    if mask is not None:
+        dz2 *= mask
+    dz1 = dz2 @ w2
+    dz1 *= z1 > 0
+    grad = np.empty_like(q)
+    gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(grad)
+    np.matmul(np.ascontiguousarray(t(dz1)), obs, out=gw1)
+    dz1.sum(1, out=gb1)
+    np.matmul(t(dz2), h1, out=gw2)
+    dz2.sum(1, out=gb2)
+    np.matmul(t(dq), h2, out=gw3)
+    dq.sum(1, out=gb3)
+    _rmsprop_in_numpy_passes(rule, q, square, grad)
+    return losses, grad
+
+
+def _networks(members, seed):
+    torch.manual_seed(seed)
+    nets = []
+    for _ in range(members):
+        q, target = QNetwork(364, 5), QNetwork(364, 5)
+        nets.append((q, target, torch.optim.RMSprop(q.parameters(), lr=2.5e-4, alpha=0.9, eps=1e-6)))
+    return fused_module.FlatNetworks(nets)
+
+
+@pytest.mark.parametrize("members", [1, 3])
+@pytest.mark.parametrize(
+    "rule",
+    [
+        {},
+        {"huber": False},
+        {"double_dqn": True},
+        {"all_outputs": True, "huber": False},
+        {"all_outputs": True, "double_dqn": True},
+    ],
+)
+@pytest.mark.parametrize("dropout", [True, False])
+@pytest.mark.parametrize("online", ["none", "some"])
+def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, online):
+    """Bit for bit: weights, RMSprop state, gradients and losses over 5 steps, errors beyond the Huber clip
+    included, with every option the rule has, for one network and for a population's stacked rows."""
+    rule = fused_module.UpdateRule(
+        **{**dict(gamma=0.99, huber=True, double_dqn=False, all_outputs=False, alpha=0.9, eps=1e-6, lr=2.5e-4), **rule}
+    )
+    a, b = _networks(members, 4), _networks(members, 4)
+    rng = np.random.default_rng(members)
+    scratch = fused_module.Scratch()
+    bootstrap = np.zeros(members, bool) if online == "none" else np.arange(members) % 2 == 0
+    for _ in range(5):
+        obs, action, reward, next_obs, done = _batch(rng, n=64 * members)
+        batch = tuple(x.reshape(members, 64, *x.shape[1:]) for x in (obs, action, reward * 5, next_obs, done))
+        mask = ((rng.random((members, 64, 64)) < 0.8) / np.float32(0.8)).astype(np.float32) if dropout else None
+        want_losses, want_grad = _td_update_in_numpy_ops(
+            rule, a.layout, a.q, a.target, a.square, batch, mask, bootstrap
+        )
+        losses = fused_module.td_update(rule, b.layout, b.q, b.target, b.square, batch, mask, bootstrap, scratch)
+        assert np.array_equal(losses, want_losses)
+        assert np.array_equal(scratch.grad, want_grad)
+        assert np.array_equal(b.q, a.q) and np.array_equal(b.square, a.square)
 
 
 def test_the_rmsprop_step_refuses_a_strided_array():
