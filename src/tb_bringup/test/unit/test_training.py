@@ -432,3 +432,18 @@ def test_a_pause_drops_the_episode_in_play_and_train_resumes_where_it_was(make_t
     metrics = train(trainer, tmp_path)
     assert [m.episode for m in metrics] == [1, 2, 3]
     assert [int(r["episode"]) for r in rows(tmp_path / "metrics.csv")] == [1, 2, 3]
+
+
+def test_a_trainer_runs_numpys_blas_on_one_thread_whatever_the_environment_asked(make_trainer):
+    """OpenBLAS on two threads rounds the update's products differently, so a run's numbers would depend on the
+    machine's cores and on OPENBLAS_NUM_THREADS: every trainer (in-process, population member, agent node) pins
+    one thread."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas_threads() -> set[int]:
+        return {i["num_threads"] for i in threadpool_info() if i["internal_api"] == "openblas"}
+
+    threadpool_limits(2, user_api="blas")
+    assert blas_threads() == {2}  # what a two-core machine without the variable starts with
+    make_trainer()
+    assert blas_threads() == {1}

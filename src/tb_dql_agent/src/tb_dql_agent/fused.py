@@ -30,6 +30,16 @@ from tb_dql_agent.network import QNetwork
 Layers = Sequence[np.ndarray]  # w1, b1, w2, b2, w3, b3 (torch's Linear layout: weight (out, in))
 
 
+def one_blas_thread() -> None:
+    """numpy's BLAS on one thread in this process. OpenBLAS splits a product over its threads in a way that rounds
+    differently (a run with OPENBLAS_NUM_THREADS=2 parts from the same seed with 1 within a few episodes), so a
+    run's numbers would depend on the machine's cores and the caller's environment; two threads are not faster
+    at these sizes (docs/benchmarks.md)."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1, user_api="blas")
+
+
 def supports(network: QNetwork, optimizer: torch.optim.Optimizer) -> bool:
     """The fused path covers the plain head with RMSprop as the agent configures it (no momentum, not centred)."""
     if network.dueling or not isinstance(optimizer, torch.optim.RMSprop):

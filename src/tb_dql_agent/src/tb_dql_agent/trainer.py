@@ -27,6 +27,7 @@ from tb_dql_agent.exploration import (
     StaticDecay,
     ViolationCounter,
 )
+from tb_dql_agent.fused import one_blas_thread
 from tb_dql_agent.metrics import EpisodeMetrics, StepRecord, append_metrics_row, write_metrics_csv
 from tb_dql_agent.replay import ReplayBuffer
 from tb_dql_agent.task import GoalSampler, NavigationTask
@@ -75,6 +76,7 @@ class Trainer:
         self.config, self.env, self.learn = config, env, learn
         seed = config.run.seed
         torch.set_num_threads(config.run.torch_threads)
+        one_blas_thread()
         torch.set_flush_denormal(True)  # RMSprop's running averages of tiny gradients go denormal and slow every op
         self.rng = np.random.default_rng(seed)  # actions and goals
         # ROBOTIS feeds raw metres and radians
