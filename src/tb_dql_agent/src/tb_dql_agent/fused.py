@@ -181,10 +181,11 @@ class Scratch:
             self.shape = shape
             self.grad = np.empty(shape, dtype=np.float32)
 
-    def array(self, name: str, shape: tuple[int, ...], dtype: type = np.float32) -> np.ndarray:
+    def array(self, name: str, shape: tuple[int, ...]) -> np.ndarray:
+        """The float32 array `name` of this shape, allocated when the shape changes."""
         a = self._arrays.get(name)
-        if a is None or a.shape != shape or a.dtype != dtype:
-            a = self._arrays[name] = np.empty(shape, dtype=dtype)
+        if a is None or a.shape != shape:
+            a = self._arrays[name] = np.empty(shape, dtype=np.float32)
         return a
 
 
@@ -234,11 +235,11 @@ def td_update(
     online_values = _forward_into(q_layers, next_obs, scratch, "n") if use_online or rule.double_dqn else next_values
     wanted_q = scratch.array("wanted_q", (k, rows))
     _td_target(next_values, online_values, online, rule.double_dqn, reward, done, np.float32(rule.gamma), wanted_q)
-    hidden = (k, rows, w1.shape[1])
-    z1, h1 = scratch.array("z1", hidden), scratch.array("h1", hidden)
+    first, second = (k, rows, w1.shape[1]), (k, rows, w2.shape[1])
+    z1, h1 = scratch.array("z1", first), scratch.array("h1", first)
     np.matmul(obs, _t(w1), out=z1)
     _bias_relu(z1, _dense(b1), h1, _NO_MASK, False)
-    z2, h2 = scratch.array("z2", hidden), scratch.array("h2", hidden)
+    z2, h2 = scratch.array("z2", second), scratch.array("h2", second)
     np.matmul(h1, _t(w2), out=z2)
     _bias_relu(z2, _dense(b2), h2, _NO_MASK if mask is None else mask, mask is not None)
     q_values = scratch.array("q", (k, rows, w3.shape[1]))
@@ -260,9 +261,9 @@ def td_update(
         losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=member_axes)
     else:  # each member's squared error as one BLAS dot, as for a run alone
         losses = np.array([float(e @ e) / n for e in error.reshape(k, -1)])
-    dz2 = scratch.array("dz2", hidden)
+    dz2 = scratch.array("dz2", second)
     np.matmul(dq, w3, out=dz2)
-    dz1 = scratch.array("dz1", hidden)
+    dz1 = scratch.array("dz1", first)
     gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(scratch.grad)
     _relu_grad(dz2, z2, _NO_MASK if mask is None else mask, mask is not None)
     np.matmul(dz2, w2, out=dz1)
