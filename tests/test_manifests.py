@@ -33,6 +33,7 @@ ROSDEP_KEYS = {
     "PIL": "python3-pil",
     "tensorboard": "python3-tensorboard-pip",
     "ray": "python3-ray-pip",
+    "threadpoolctl": "python3-threadpoolctl",
 }
 # Part of a declared package rather than a package of its own.
 PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin"}

@@ -39,6 +39,7 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-tensorboard-pip</test_depend>
+  <test_depend>python3-threadpoolctl</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>std_msgs</test_depend>
 </package>

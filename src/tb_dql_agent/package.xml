@@ -15,7 +15,8 @@
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-numba</exec_depend>  <!-- fused.py: the one-pass RMSprop step -->
+  <exec_depend>python3-numba</exec_depend>  <!-- fused.py: the update's compiled passes -->
+  <exec_depend>python3-threadpoolctl</exec_depend>  <!-- fused.py: numpy's BLAS on one thread -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>tb_common</exec_depend>
   <exec_depend>tb_slam</exec_depend>  <!-- OccupancyGrid conversion for goals on /map -->
