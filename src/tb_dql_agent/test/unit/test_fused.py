@@ -117,11 +117,7 @@ def _td_update_in_numpy_ops(rule, layout, q, target, square, batch, mask, online
     then the RMSprop step; returns the losses and the gradients."""
     t, bias = (lambda a: np.swapaxes(a, -1, -2)), (lambda b: b[:, None, :])
 
-    def forward(layers, x):
-        w1, b1, w2, b2, w3, b3 = layers
-        h = np.maximum(x @ t(w1) + bias(b1), 0.0)
-        h = np.maximum(h @ t(w2) + bias(b2), 0.0)
-        return h @ t(w3) + bias(b3)
+    forward = fused_module.forward  # unchanged numpy operations: the acting path's forward pass
 
     obs, action, reward, next_obs, done = batch
     q_layers, target_layers = layout.views(q), layout.views(target)
