@@ -20,6 +20,7 @@ import yaml
 
 from tb_bringup import sweep
 from tb_bringup.blas import reexec_with_one_blas_thread
+from tb_bringup.claims import claims_entry
 from tb_bringup.fig4_variants import Variant, load_variants
 from tb_bringup.results import (
     convergence_episode,
@@ -90,6 +91,8 @@ def method_summary(runs: list[dict[str, np.ndarray]], greedy: list[dict[str, np.
 
 
 def summary(variant: Variant, config: str, episodes: int, by_method: dict, greedy: dict) -> dict:
+    methods = {m: method_summary(runs, greedy.get(m, [])) for m, runs in by_method.items()}
+    judged = claims_entry(methods)
     return {
         "variant": variant.name,
         "description": variant.description,
@@ -103,7 +106,8 @@ def summary(variant: Variant, config: str, episodes: int, by_method: dict, greed
             f"{CONVERGENCE_FRACTION:.0%} of its final value"
         ),
         "goal_rate_auc": "mean over episodes of the cumulative goal rate (goals reached / goals assigned)",
-        "methods": {m: method_summary(runs, greedy.get(m, [])) for m, runs in by_method.items()},
+        "methods": methods,
+        **({"claims": judged} if judged else {}),
     }
 
 

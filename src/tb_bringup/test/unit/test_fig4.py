@@ -9,6 +9,7 @@ import pytest
 import torch
 from bringup_helpers import small_config
 
+from tb_bringup.claims import claims_entry
 from tb_bringup.fig4 import main as fig4_main
 from tb_bringup.fig4_variants import load_variants
 from tb_bringup.results import convergence_episode, goal_rate_auc, plot_fig4, windowed_goal_rate
@@ -91,17 +92,12 @@ def test_fig4_writes_the_summary(tmp_path, capsys):
     (tmp_path / "t.yaml").write_text(SMALL_TRAIN)
     out = tmp_path / "out"
     args = ["--variants", str(variants), "--config", str(tmp_path / "t.yaml"), "--seeds", "2", "--episodes", "2"]
-    assert fig4_main([*args, "--methods", "static", "dynamic", "--out", str(out), "--jobs", "2"]) == 0
+    assert fig4_main([*args, "--out", str(out), "--jobs", "2"]) == 0
     summary = json.loads((out / "fig4_summary.json").read_text())
-    assert (
-        summary["variant"] == "quick"
-        and summary["noise"] == "gazebo"
-        and set(summary["methods"])
-        == {
-            "static",
-            "dynamic",
-        }
-    )
+    assert summary["variant"] == "quick" and summary["noise"] == "gazebo"
+    assert set(summary["methods"]) == {"static", "scenario", "dynamic"}
+    assert summary["claims"] == claims_entry(summary["methods"])
+    assert set(summary["claims"]) == {"violations", "goals", "convergence"}
     for method, s in summary["methods"].items():
         finals = [float(rows(out / f"{method}_s{seed}" / "metrics.csv")[-1]["total_goals"]) for seed in (0, 1)]
         assert s["total_goals"]["values"] == finals and s["total_goals"]["mean"] == pytest.approx(np.mean(finals))
@@ -120,6 +116,7 @@ def test_fig4_writes_the_summary(tmp_path, capsys):
     moved.write_text(SMALL_TRAIN)
     again = [a if a != str(tmp_path / "t.yaml") else str(moved) for a in args]
     assert fig4_main([*again, "--methods", "static", "dynamic", "--out", str(out), "--plot-only"]) == 0
+    assert "claims" not in json.loads((out / "fig4_summary.json").read_text())  # no scenario runs: no verdict
     capsys.readouterr()
     moved.write_text(SMALL_TRAIN.replace("target_update: 50", "target_update: 60"))
     assert fig4_main([*again, "--methods", "static", "dynamic", "--out", str(out), "--plot-only"]) == 2
