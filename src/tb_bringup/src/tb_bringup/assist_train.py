@@ -57,6 +57,7 @@ class AssistRun:
     eval_episodes: int = 20
     overrides: dict | None = None  # merged over the training config (the graph's overrides:=)
     dwa_overrides: dict | None = None  # merged over config/dwa.yaml (a variant of the arbiter)
+    evaluations: tuple[str, ...] = ("alone", "assisted")  # the greedy evaluations to play (EVALUATIONS)
 
 
 def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
@@ -128,7 +129,12 @@ def write_records(env: AssistEnv, out: Path) -> None:
 
 # file -> the arbiter's takeover distance while the final checkpoint plays greedily: 0, off (driving home only);
 # None, dwa.yaml's (the paper's 0.17 m), for either arm's checkpoint
-EVALUATIONS: dict[str, float | None] = {"eval.csv": 0.0, "eval_assisted.csv": None}
+# name → (file, takeover distance): alone with the arbiter off (the DQN's own skill), assisted behind the arm's own
+# arbiter (None: its takeover distance; the DQL-alone arm's is 0, dwa.yaml's)
+EVALUATIONS: dict[str, tuple[str, float | None]] = {
+    "alone": ("eval.csv", 0.0),
+    "assisted": ("eval_assisted.csv", None),
+}
 
 
 def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
@@ -140,7 +146,7 @@ def evaluate(run: AssistRun, out: Path) -> tuple[int, float]:
     steps, started = 0, time.monotonic()
     if run.eval_episodes <= 0:
         return steps, 0.0
-    for name, takeover in EVALUATIONS.items():
+    for name, takeover in (EVALUATIONS[e] for e in run.evaluations):
         if (out / name).exists():
             continue
         if takeover is None:  # the assisted arm's own distance; the DQL-alone arm's is 0: dwa.yaml's

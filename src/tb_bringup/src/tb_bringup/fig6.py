@@ -190,6 +190,7 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
         localization=LOCALIZATION[args.map_source],
         map_yaml=str(map_yaml or ""),
         eval_episodes=args.eval_episodes,
+        evaluations=tuple(args.evaluations),
         overrides=yaml.safe_load(args.overrides) or None,
         dwa_overrides={
             **(yaml.safe_load(args.dwa_overrides) or {}),
@@ -264,6 +265,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=77, help="the paper's physical run: 77")
     p.add_argument("--eval-episodes", type=int, default=20, help="greedy episodes of each final checkpoint (0: none)")
+    p.add_argument(
+        "--evaluations",
+        nargs="+",
+        default=list(EVALUATIONS),
+        choices=list(EVALUATIONS),
+        help="in-process: the greedy evaluations of each final checkpoint, alone: the arbiter off (eval.csv, the "
+        "protocol's), assisted: behind the arbiter (eval_assisted.csv); default both. The graph plays alone's",
+    )
     p.add_argument("--arms", nargs="+", default=list(ARMS), choices=list(ARMS))
     p.add_argument("--method", default="dynamic", choices=METHODS)
     p.add_argument(
@@ -343,7 +352,7 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
             for arm, s in runs
             if (arm, s) not in todo
             and (run_dir(out, arm, s) / "run.json").exists()
-            and not all((run_dir(out, arm, s) / name).exists() for name in EVALUATIONS)
+            and not all((run_dir(out, arm, s) / EVALUATIONS[e][0]).exists() for e in args.evaluations)
         ]
     if todo:  # runs to add: the folder must be of this version's format
         sweep.claim_folder(out)
@@ -406,6 +415,7 @@ def main(argv: list[str] | None = None) -> int:
         "map": None if map_yaml is None else str(map_yaml),
         "reset": "drive home (DWA), teleport when it fails",
         "eval_episodes": args.eval_episodes,
+        "evaluations": args.evaluations if args.backend == "inprocess" else ["alone"],
         "dwa_overrides": yaml.safe_load(args.dwa_overrides) or {},
         "code_version": code_version(),
     }

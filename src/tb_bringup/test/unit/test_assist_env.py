@@ -132,6 +132,13 @@ def test_fig6_inprocess_writes_the_summary(tmp_path, capsys):
     assert "DQL alone seed 1: greedy evaluations only" in capsys.readouterr().out
     assert len(rows(run / "eval_assisted.csv")) == 1
     assert ((run / "metrics.csv").read_bytes(), (run / "checkpoint.pt").read_bytes()) == trained
+    # --evaluations alone: the protocol's evaluation (the arbiter off) and not the one behind it.
+    alone = (run / "eval.csv").read_bytes()
+    for name in ("eval.csv", "eval_assisted.csv"):
+        (run / name).unlink()
+    assert fig6_main([*args, "--evaluations", "alone"]) == 0
+    assert (run / "eval.csv").read_bytes() == alone and not (run / "eval_assisted.csv").exists()
+    assert json.loads((out / "fig6_summary.json").read_text())["protocol"]["evaluations"] == ["alone"]
 
 
 def test_fig6_refuses_live_slam_in_process(tmp_path, capsys):
