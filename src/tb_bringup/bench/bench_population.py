@@ -54,13 +54,59 @@ def alone(run: tuple[str, int], episodes: int) -> tuple[int, float]:
         return trainer.env_steps, time.perf_counter() - started
 
 
+# Where a member step's time goes: (file, function, cumulative?) as cProfile names them. The products are numpy
+# ufunc calls, which cProfile does not time apart, so td_update's own time is its products. _forward_into is the
+# target's forward on s' (and the online network's too under double DQN or the loss on all outputs).
+PARTS = {
+    "update_us": ("population.py", "update", True),
+    "online_products_us": ("fused.py", "td_update", False),
+    "target_forward_us": ("fused.py", "_forward_into", True),
+    "sampling_us": ("replay.py", "sample", True),
+    "dropout_us": ("population.py", "_dropout", True),
+    "env_step_us": ("sim_env.py", "step", True),
+}
+
+
+def profile(runs: list[tuple[str, int]], episodes: int, out: Path) -> None:
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    steps, wall = profiler.runcall(population, runs, episodes)
+    profiler.dump_stats(out)
+    stats = pstats.Stats(profiler).stats  # (file, line, function) -> (calls, primitive calls, own, cumulative, callers)
+    figures = {"member_step_us": 1e6 * wall / steps}
+    for key, (file, function, cumulative) in PARTS.items():
+        seconds = sum(
+            row[3] if cumulative else row[2]
+            for (path, _, name), row in stats.items()
+            if name == function and path.endswith(file)
+        )
+        figures[key] = 1e6 * seconds / steps
+    print(f"profile written to {out}")
+    print(
+        f"members={len(runs)} profiled_agent_steps_per_s={steps / wall:.0f} "
+        + " ".join(f"{k}={v:.0f}" for k, v in figures.items())
+    )
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--processes", type=int, default=2)
     p.add_argument("--episodes", type=int, default=60, help="per run")
+    p.add_argument(
+        "--profile",
+        type=Path,
+        metavar="FILE",
+        help="train the runs as one population in this process under cProfile, write its stats to FILE and print "
+        "the microseconds per member step of the update's parts and the simulator (nothing else measured)",
+    )
     args = p.parse_args()
     runs = [(m, s) for s in range(args.seeds) for m in METHODS]
+    if args.profile:
+        profile(runs, args.episodes, args.profile)
+        return
     size = -(-len(runs) // args.processes)
     groups = [runs[i : i + size] for i in range(0, len(runs), size)]
     started = time.perf_counter()
