@@ -55,8 +55,9 @@ def alone(run: tuple[str, int], episodes: int) -> tuple[int, float]:
 
 
 # Where a member step's time goes: (file, function, cumulative?) as cProfile names them. The products are numpy
-# ufunc calls, which cProfile does not time apart, so td_update's own time is its products. _forward_into is the
-# target's forward on s' (and the online network's too under double DQN or the loss on all outputs).
+# ufunc calls, which cProfile does not time apart, so td_update's own time is its products (with the few numpy
+# calls left between them). _forward_into is the target's forward on s' (and the online network's too under
+# double DQN or the loss on all outputs).
 PARTS = {
     "update_us": ("population.py", "update", True),
     "online_products_us": ("fused.py", "td_update", False),
