@@ -15,49 +15,54 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from tb_dql_agent.config import METHODS, default_config_path, load_config
+from tb_dql_agent.config import METHODS, PRODUCTS, LearnerConfig, default_config_path, load_config
 
 RUN = {"tensorboard": False, "checkpoint_every": 0}
 
 
-def trainers(runs: list[tuple[str, int]], episodes: int):
+def trainers(runs: list[tuple[str, int]], episodes: int, products: str):
     from tb_bringup.train import build
     from tb_stage_sim.config import SimConfig
 
     configs = [
         load_config(
-            default_config_path(), {"run": {"seed": s, "episodes": episodes, **RUN}, "exploration": {"method": m}}
+            default_config_path(),
+            {
+                "run": {"seed": s, "episodes": episodes, **RUN},
+                "exploration": {"method": m},
+                "learner": {"products": products},
+            },
         )
         for m, s in runs
     ]
     return [build(c, SimConfig()) for c in configs]
 
 
-def population(runs: list[tuple[str, int]], episodes: int) -> tuple[int, float]:
+def population(runs: list[tuple[str, int]], episodes: int, products: str) -> tuple[int, float]:
     from tb_dql_agent.population import train_population
     from tb_dql_agent.trainer import RunFiles
 
     with tempfile.TemporaryDirectory() as out:
-        files = [RunFiles(t, Path(out) / str(k)) for k, t in enumerate(trainers(runs, episodes))]
+        files = [RunFiles(t, Path(out) / str(k)) for k, t in enumerate(trainers(runs, episodes, products))]
         started = time.perf_counter()
         train_population(files)
         return sum(f.trainer.env_steps for f in files), time.perf_counter() - started
 
 
-def alone(run: tuple[str, int], episodes: int) -> tuple[int, float]:
+def alone(run: tuple[str, int], episodes: int, products: str) -> tuple[int, float]:
     from tb_dql_agent.trainer import train
 
-    (trainer,) = trainers([run], episodes)
+    (trainer,) = trainers([run], episodes, products)
     with tempfile.TemporaryDirectory() as out:
         started = time.perf_counter()
         train(trainer, Path(out))
         return trainer.env_steps, time.perf_counter() - started
 
 
-# Where a member step's time goes: (file, function, cumulative?) as cProfile names them. The products are numpy
+# Where a member step's time goes: (file, function, cumulative?) as cProfile names them. numpy's products are
 # ufunc calls, which cProfile does not time apart, so td_update's own time is its products (with the few numpy
-# calls left between them). _forward_into is the target's forward on s' (and the online network's too under
-# double DQN or the loss on all outputs).
+# calls left between them); torch's are fused.torch_matmul calls, added where td_update makes them. _forward_into
+# is the target's forward on s' (and the online network's too under double DQN or the loss on all outputs).
 PARTS = {
     "update_us": ("population.py", "update", True),
     "online_products_us": ("fused.py", "td_update", False),
@@ -68,12 +73,23 @@ PARTS = {
 }
 
 
-def profile(runs: list[tuple[str, int]], episodes: int, out: Path) -> None:
+def torch_products_of(stats: dict, caller: str) -> float:
+    """Seconds in fused.torch_matmul called from fused.`caller` (0 with numpy's products)."""
+    return sum(
+        timing[3]
+        for (path, _, name), row in stats.items()
+        if name == "torch_matmul" and path.endswith("fused.py")
+        for (caller_path, _, caller_name), timing in row[4].items()
+        if caller_name == caller and caller_path.endswith("fused.py")
+    )
+
+
+def profile(runs: list[tuple[str, int]], episodes: int, products: str, out: Path) -> None:
     import cProfile
     import pstats
 
     profiler = cProfile.Profile()
-    steps, wall = profiler.runcall(population, runs, episodes)
+    steps, wall = profiler.runcall(population, runs, episodes, products)
     profiler.dump_stats(out)
     stats = pstats.Stats(profiler).stats  # (file, line, function) -> (calls, primitive calls, own, cumulative, callers)
     figures = {"member_step_us": 1e6 * wall / steps}
@@ -84,9 +100,10 @@ def profile(runs: list[tuple[str, int]], episodes: int, out: Path) -> None:
             if name == function and path.endswith(file)
         )
         figures[key] = 1e6 * seconds / steps
+    figures["online_products_us"] += 1e6 * torch_products_of(stats, "td_update") / steps
     print(f"profile written to {out}")
     print(
-        f"members={len(runs)} profiled_agent_steps_per_s={steps / wall:.0f} "
+        f"members={len(runs)} products={products} profiled_agent_steps_per_s={steps / wall:.0f} "
         + " ".join(f"{k}={v:.0f}" for k, v in figures.items())
     )
 
@@ -97,6 +114,12 @@ def main() -> None:
     p.add_argument("--processes", type=int, default=2)
     p.add_argument("--episodes", type=int, default=60, help="per run")
     p.add_argument(
+        "--products",
+        choices=PRODUCTS,
+        default=LearnerConfig().products,
+        help="learner.products: whose BLAS runs the update's matrix products",
+    )
+    p.add_argument(
         "--profile",
         type=Path,
         metavar="FILE",
@@ -106,21 +129,22 @@ def main() -> None:
     args = p.parse_args()
     runs = [(m, s) for s in range(args.seeds) for m in METHODS]
     if args.profile:
-        profile(runs, args.episodes, args.profile)
+        profile(runs, args.episodes, args.products, args.profile)
         return
     size = -(-len(runs) // args.processes)
     groups = [runs[i : i + size] for i in range(0, len(runs), size)]
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.processes) as pool:
-        results = list(pool.map(population, groups, [args.episodes] * len(groups)))
+        results = list(pool.map(population, groups, [args.episodes] * len(groups), [args.products] * len(groups)))
     wall = time.perf_counter() - started
     steps = sum(s for s, _ in results)
     for g, (s, t) in zip(groups, results, strict=True):
         print(f"population of {len(g)}: {s} agent steps in {t:.1f} s ({s / t:.0f}/s)")
-    one_steps, one_wall = alone(runs[0], args.episodes)
+    one_steps, one_wall = alone(runs[0], args.episodes, args.products)
     print(f"one agent alone: {one_steps} steps in {one_wall:.1f} s")
     print(
-        f"members={len(runs)} processes={args.processes} population_agent_steps_per_s={steps / wall:.0f} "
+        f"members={len(runs)} processes={args.processes} products={args.products} "
+        f"population_agent_steps_per_s={steps / wall:.0f} "
         f"one_agent_steps_per_s={one_steps / one_wall:.0f} "
         f"per_core_speedup={steps / wall / args.processes / (one_steps / one_wall):.2f}"
     )

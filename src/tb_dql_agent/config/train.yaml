@@ -25,6 +25,8 @@ learner:
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd
+  products: numpy            # the fused update's matrix products: numpy (OpenBLAS, the documented runs) | torch
+                             # (MKL: faster in populations, other rounding); docs/benchmarks.md
   robotis: false             # true: turtlebot3_dqn's learner (raw inputs, terminal timeouts, per-episode target
                              # sync, lecun_uniform, loss on all outputs); docs/method.md
 exploration:

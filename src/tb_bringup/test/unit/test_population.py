@@ -32,7 +32,14 @@ def weights(agent):
 
 @pytest.mark.parametrize(
     "learner",
-    [{}, {"robotis": True, "target_update": 4}, {"loss": "huber", "double_dqn": True}, {"dropout": 0.0}],
+    [
+        {},
+        {"robotis": True, "target_update": 4},
+        {"loss": "huber", "double_dqn": True},
+        {"dropout": 0.0},
+        {"products": "torch"},
+        {"products": "torch", "robotis": True, "target_update": 4},
+    ],
 )
 def test_a_members_update_is_the_run_alones_update_on_the_same_batch(make_trainer, learner):
     trainers = [make_trainer(run={"seed": s}, learner=learner) for s in (1, 2, 3)]
@@ -52,7 +59,7 @@ def test_a_members_update_is_the_run_alones_update_on_the_same_batch(make_traine
     for t, b in zip(trainers, alone, strict=True):
         assert t.agent.updates == b.agent.updates
         for name, tensor in weights(b.agent).items():
-            # numpy's stacked matmul runs each member's BLAS product as the run alone does: equal, not only close
+            # either stacked product runs each member's BLAS product as the run alone does: equal, not only close
             assert torch.equal(weights(t.agent)[name], tensor), name
         for name, tensor in b.agent.target.state_dict().items():
             assert torch.equal(t.agent.target.state_dict()[name], tensor), name
@@ -62,8 +69,11 @@ def test_a_members_update_is_the_run_alones_update_on_the_same_batch(make_traine
             assert torch.equal(sa[i]["square_avg"], sb[i]["square_avg"])
 
 
-def population_run(make_trainer, out, seeds=(1, 2, 3), resume=False, run=None):
-    files = [RunFiles(make_trainer(run={"seed": s, **(run or {})}), out / f"s{s}", resume=resume) for s in seeds]
+def population_run(make_trainer, out, seeds=(1, 2, 3), resume=False, run=None, learner=None):
+    files = [
+        RunFiles(make_trainer(run={"seed": s, **(run or {})}, learner=learner or {}), out / f"s{s}", resume=resume)
+        for s in seeds
+    ]
     train_population(files)
     return files
 
@@ -77,11 +87,13 @@ def same_networks(a, b):
     return all(torch.equal(qa["q"][k], qb["q"][k]) for k in qb["q"]) and qa["updates"] == qb["updates"]
 
 
-def test_a_population_writes_what_its_runs_alone_write_and_reruns_bit_identical(make_trainer, tmp_path):
-    population_run(make_trainer, tmp_path / "a")
-    population_run(make_trainer, tmp_path / "b")
+@pytest.mark.parametrize("products", ["numpy", "torch"])
+def test_a_population_writes_what_its_runs_alone_write_and_reruns_bit_identical(make_trainer, tmp_path, products):
+    learner = {"products": products}
+    population_run(make_trainer, tmp_path / "a", learner=learner)
+    population_run(make_trainer, tmp_path / "b", learner=learner)
     for s in (1, 2, 3):
-        train(make_trainer(run={"seed": s}), tmp_path / "alone" / f"s{s}")
+        train(make_trainer(run={"seed": s}, learner=learner), tmp_path / "alone" / f"s{s}")
         a, b, alone = tmp_path / "a" / f"s{s}", tmp_path / "b" / f"s{s}", tmp_path / "alone" / f"s{s}"
         assert same_files(a, b) and same_networks(a, b)
         assert same_files(a, alone) and same_networks(a, alone)

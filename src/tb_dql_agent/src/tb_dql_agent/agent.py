@@ -42,7 +42,14 @@ class DQNAgent:
                 self.q,
                 self.target,
                 self.optimizer,
-                fused.UpdateRule.of(self.optimizer, config.gamma, config.loss, config.double_dqn, config.robotis),
+                fused.UpdateRule.of(
+                    self.optimizer,
+                    config.gamma,
+                    config.loss,
+                    config.double_dqn,
+                    config.robotis,
+                    torch_products=config.products == "torch",
+                ),
                 self.dropout_generator,
             )
             if config.fused and fused.supports(self.q, self.optimizer)

@@ -4,20 +4,21 @@ one network or for K networks at once (population training).
 At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch,
 torch.optim's bookkeeping and even torch's per-op dispatch cost more than the arithmetic. This is the same
 computation on views of the torch tensors: forward, TD target, backward through the three layers and dropout. The
-matrix products are numpy's (OpenBLAS); everything between them, and RMSprop, is a few compiled passes (numba) that
-round each operation as numpy's operations one by one would, with none of their per-call cost. It reads and writes
+matrix products are numpy's (OpenBLAS), or torch's on the same memory (`learner.products`); everything between them,
+and RMSprop, is a few compiled passes (numba) that round each operation as numpy's operations one by one would, with
+none of their per-call cost. It reads and writes
 the very parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints,
 resume and the target sync do not know which path ran.
 
 The K networks of `td_update` live in flat (K, P) arrays (`FlatNetworks`), every torch parameter and RMSprop
 state tensor a view of its row, so that RMSprop is one pass over all parameters of all networks instead of
-five operations per tensor. One agent is K = 1; a population member's step is the single run's step, since numpy's
-stacked matmul runs the same BLAS product for each member.
+five operations per tensor. One agent is K = 1; a population member's step is the single run's step, since either
+stacked product (numpy's matmul, torch's bmm) runs the same BLAS product for each member.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,11 +107,37 @@ class UpdateRule:
     alpha: float  # RMSprop
     eps: float
     lr: float
+    torch_products: bool = False  # the matrix products by torch's BLAS (bmm) instead of numpy's
 
     @classmethod
-    def of(cls, optimizer: torch.optim.RMSprop, gamma: float, loss: str, double_dqn: bool, all_outputs: bool):
+    def of(
+        cls,
+        optimizer: torch.optim.RMSprop,
+        gamma: float,
+        loss: str,
+        double_dqn: bool,
+        all_outputs: bool,
+        torch_products: bool = False,
+    ):
         group = optimizer.param_groups[0]
-        return cls(gamma, loss == "huber", double_dqn, all_outputs, group["alpha"], group["eps"], group["lr"])
+        return cls(
+            gamma, loss == "huber", double_dqn, all_outputs, group["alpha"], group["eps"], group["lr"], torch_products
+        )
+
+
+Product = Callable[[np.ndarray, np.ndarray, np.ndarray], object]  # (a, b, out): out = a @ b over a leading K axis
+
+
+def torch_matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """np.matmul(a, b, out=out) for 3-D arrays by torch's bmm on the same memory. torch's CPU BLAS (MKL in the
+    x86-64 wheels) runs a K = 15 population's 64 × 364 × 64 products about 1.5 times as fast as OpenBLAS does here
+    (docs/benchmarks.md), and each member's product alike whatever K is; transposed views are passed as they are."""
+    torch.bmm(torch.from_numpy(a), torch.from_numpy(b), out=torch.from_numpy(out))
+    return out
+
+
+def products(rule: UpdateRule) -> Product:
+    return torch_matmul if rule.torch_products else np.matmul
 
 
 class Layout:
@@ -189,19 +216,19 @@ class Scratch:
         return a
 
 
-def _forward_into(layers: Layers, x: np.ndarray, scratch: Scratch, name: str) -> np.ndarray:
+def _forward_into(layers: Layers, x: np.ndarray, scratch: Scratch, name: str, matmul: Product) -> np.ndarray:
     """forward() of K networks on x (K, B, D), into the scratch arrays `name`*."""
     w1, b1, w2, b2, w3, b3 = layers
     k, rows = x.shape[0], x.shape[1]
     hidden = (k, rows, w1.shape[1])
     z1, h1 = scratch.array(name + "z1", hidden), scratch.array(name + "h1", hidden)
-    np.matmul(x, _t(w1), out=z1)
+    matmul(x, _t(w1), z1)
     _bias_relu(z1, _dense(b1), h1, _NO_MASK, False)
     z2, h2 = scratch.array(name + "z2", (k, rows, w2.shape[1])), scratch.array(name + "h2", (k, rows, w2.shape[1]))
-    np.matmul(h1, _t(w2), out=z2)
+    matmul(h1, _t(w2), z2)
     _bias_relu(z2, _dense(b2), h2, _NO_MASK, False)
     values = scratch.array(name + "q", (k, rows, w3.shape[1]))
-    np.matmul(h2, _t(w3), out=values)
+    matmul(h2, _t(w3), values)
     _add_bias(values, _dense(b3))
     return values
 
@@ -221,31 +248,35 @@ def td_update(
     batch: obs (K, B, D), action (K, B), reward, next_obs, done. mask: (K, B, H) dropout masks or None.
     online (K,): bootstrap from the online network (ROBOTIS's first target_update steps). Returns the K losses.
 
-    The products are numpy's (OpenBLAS) calls; what lies between them (bias, ReLU, dropout, the TD target, the
-    loss's gradient, the ReLUs' gradients, the bias gradients) is a few compiled passes that round every operation
-    as numpy's separate operations round it (test_fused compares the two bit for bit)."""
+    The products are numpy's (OpenBLAS) calls, or torch's (rule.torch_products); what lies between them (bias,
+    ReLU, dropout, the TD target, the loss's gradient, the ReLUs' gradients, the bias gradients) is a few compiled
+    passes that round every operation as numpy's separate operations round it (test_fused compares the two bit for
+    bit, with either library's products)."""
     scratch = scratch or Scratch()
     scratch.ready(q.shape)
     obs, action, reward, next_obs, done = batch
     k, rows = obs.shape[0], obs.shape[1]
     q_layers, target_layers = layout.views(q), layout.views(target)
     w1, b1, w2, b2, w3, b3 = q_layers
-    next_values = _forward_into(target_layers, next_obs, scratch, "t")
+    matmul = products(rule)
+    next_values = _forward_into(target_layers, next_obs, scratch, "t", matmul)
     use_online = bool(online.any())
-    online_values = _forward_into(q_layers, next_obs, scratch, "n") if use_online or rule.double_dqn else next_values
+    online_values = (
+        _forward_into(q_layers, next_obs, scratch, "n", matmul) if use_online or rule.double_dqn else next_values
+    )
     wanted_q = scratch.array("wanted_q", (k, rows))
     _td_target(next_values, online_values, online, rule.double_dqn, reward, done, np.float32(rule.gamma), wanted_q)
     first, second = (k, rows, w1.shape[1]), (k, rows, w2.shape[1])
     z1, h1 = scratch.array("z1", first), scratch.array("h1", first)
-    np.matmul(obs, _t(w1), out=z1)
+    matmul(obs, _t(w1), z1)
     _bias_relu(z1, _dense(b1), h1, _NO_MASK, False)
     z2, h2 = scratch.array("z2", second), scratch.array("h2", second)
-    np.matmul(h1, _t(w2), out=z2)
+    matmul(h1, _t(w2), z2)
     _bias_relu(z2, _dense(b2), h2, _NO_MASK if mask is None else mask, mask is not None)
     q_values = scratch.array("q", (k, rows, w3.shape[1]))
-    np.matmul(h2, _t(w3), out=q_values)
+    matmul(h2, _t(w3), q_values)
     # eval-mode values of obs (no dropout): the targets of the outputs other than the action's
-    wanted = _forward_into(q_layers, obs, scratch, "o") if rule.all_outputs else q_values
+    wanted = _forward_into(q_layers, obs, scratch, "o", matmul) if rule.all_outputs else q_values
     outputs = q_values.shape[2] if rule.all_outputs else 1
     errors = scratch.array("error", (k, rows, outputs))
     dq = scratch.array("dq", q_values.shape)
@@ -262,20 +293,20 @@ def td_update(
     else:  # each member's squared error as one BLAS dot, as for a run alone
         losses = np.array([float(e @ e) / n for e in error.reshape(k, -1)])
     dz2 = scratch.array("dz2", second)
-    np.matmul(dq, w3, out=dz2)
+    matmul(dq, w3, dz2)
     dz1 = scratch.array("dz1", first)
     gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(scratch.grad)
     _relu_grad(dz2, z2, _NO_MASK if mask is None else mask, mask is not None)
-    np.matmul(dz2, w2, out=dz1)
+    matmul(dz2, w2, dz1)
     # A contiguous dz1ᵀ: BLAS takes the 64 × 364 product of a transposed operand at two thirds of the speed
     dz1_t = scratch.array("dz1_t", (k, w1.shape[1], rows))
     sums = [scratch.array(f"gb{i}", g.shape) for i, g in enumerate((gb1, gb2, gb3))]
     _first_layer_grad(dz1, z1, dz1_t, *sums, dz2, dq)
     for grad, total in zip((gb1, gb2, gb3), sums, strict=True):
         grad[...] = total
-    np.matmul(dz1_t, obs, out=gw1)
-    np.matmul(_t(dz2), h1, out=gw2)
-    np.matmul(_t(dq), h2, out=gw3)
+    matmul(dz1_t, obs, gw1)
+    matmul(_t(dz2), h1, gw2)
+    matmul(_t(dq), h2, gw3)
     _rmsprop(rule, q, square, scratch.grad)
     return losses
 

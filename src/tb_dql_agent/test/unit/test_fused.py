@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import torch
 
+from tb_common.config import ConfigError
 from tb_dql_agent import fused as fused_module
 from tb_dql_agent.agent import DQNAgent
-from tb_dql_agent.config import LearnerConfig
+from tb_dql_agent.config import LearnerConfig, default_config_path, load_config
 from tb_dql_agent.network import QNetwork
 
 
@@ -31,6 +32,8 @@ def _batch(rng, n=64, dim=364):
         {"target_update": 3},
         {"robotis": True, "target_update": 4},
         {"robotis": True, "loss": "huber", "double_dqn": True},
+        {"products": "torch"},
+        {"products": "torch", "robotis": True, "target_update": 4},
     ],
 )
 def test_fused_update_equals_autograd(changes):
@@ -58,6 +61,11 @@ def test_fused_update_equals_autograd(changes):
         torch.testing.assert_close(sa[k]["square_avg"], sb[k]["square_avg"], rtol=1e-5, atol=1e-12)
     obs = np.random.default_rng(5).random(364, dtype=np.float32)
     assert fused.greedy(obs) == plain.greedy(obs)
+
+
+def test_an_unknown_products_library_is_one_error_naming_the_field():
+    with pytest.raises(ConfigError, match=r"field 'learner.products': expected one of \('numpy', 'torch'\), got 'mkl'"):
+        load_config(default_config_path(), {"learner": {"products": "mkl"}})
 
 
 def test_configurations_the_fused_path_does_not_cover_use_autograd():
@@ -114,10 +122,21 @@ def test_the_one_pass_rmsprop_rounds_as_numpy_passes(first):
 
 def _td_update_in_numpy_ops(rule, layout, q, target, square, batch, mask, online):
     """The update as numpy's operations one by one (the kernels' reference): forward, TD target, loss, backward,
-    then the RMSprop step; returns the losses and the gradients."""
+    then the RMSprop step; returns the losses and the gradients. The products are the rule's library's, each a
+    separate call."""
     t, bias = (lambda a: np.swapaxes(a, -1, -2)), (lambda b: b[:, None, :])
+    product = fused_module.products(rule)
 
-    forward = fused_module.forward  # unchanged numpy operations: the acting path's forward pass
+    def mm(a, b):
+        out = np.empty((*a.shape[:-1], b.shape[-1]), dtype=np.float32)
+        product(a, b, out)
+        return out
+
+    def forward(layers, x):  # the acting path's forward pass (fused.forward), with the rule's products
+        w1, b1, w2, b2, w3, b3 = layers
+        h = np.maximum(mm(x, t(w1)) + bias(b1), 0.0)
+        h = np.maximum(mm(h, t(w2)) + bias(b2), 0.0)
+        return mm(h, t(w3)) + bias(b3)
 
     obs, action, reward, next_obs, done = batch
     q_layers, target_layers = layout.views(q), layout.views(target)
@@ -131,13 +150,13 @@ def _td_update_in_numpy_ops(rule, layout, q, target, square, batch, mask, online
         next_q = next_values.max(axis=-1)
     wanted_q = reward + np.float32(rule.gamma) * (np.float32(1.0) - done) * next_q
     w1, b1, w2, b2, w3, b3 = q_layers
-    z1 = obs @ t(w1) + bias(b1)
+    z1 = mm(obs, t(w1)) + bias(b1)
     h1 = np.maximum(z1, 0.0)
-    z2 = h1 @ t(w2) + bias(b2)
+    z2 = mm(h1, t(w2)) + bias(b2)
     h2 = np.maximum(z2, 0.0)
     if mask is not None:
         h2 *= mask
-    q_values = h2 @ t(w3) + bias(b3)
+    q_values = mm(h2, t(w3)) + bias(b3)
     chosen = action[..., None]
     if rule.all_outputs:
         wanted = forward(q_layers, obs)
@@ -159,19 +178,19 @@ def _td_update_in_numpy_ops(rule, layout, q, target, square, batch, mask, online
     else:
         dq = np.zeros_like(q_values)
         np.put_along_axis(dq, chosen, g[..., None], -1)
-    dz2 = dq @ w3
+    dz2 = mm(dq, w3)
     dz2 *= z2 > 0
     if mask is not None:
         dz2 *= mask
-    dz1 = dz2 @ w2
+    dz1 = mm(dz2, w2)
     dz1 *= z1 > 0
     grad = np.empty_like(q)
     gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(grad)
-    np.matmul(np.ascontiguousarray(t(dz1)), obs, out=gw1)
+    product(np.ascontiguousarray(t(dz1)), obs, gw1)
     dz1.sum(1, out=gb1)
-    np.matmul(t(dz2), h1, out=gw2)
+    product(t(dz2), h1, gw2)
     dz2.sum(1, out=gb2)
-    np.matmul(t(dq), h2, out=gw3)
+    product(t(dq), h2, gw3)
     dq.sum(1, out=gb3)
     _rmsprop_in_numpy_passes(rule, q, square, grad)
     return losses, grad
@@ -199,11 +218,16 @@ def _networks(members, seed):
 )
 @pytest.mark.parametrize("dropout", [True, False])
 @pytest.mark.parametrize("online", ["none", "some"])
-def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, online):
+@pytest.mark.parametrize("torch_products", [False, True])
+def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, online, torch_products):
     """Bit for bit: weights, RMSprop state, gradients and losses over 5 steps, errors beyond the Huber clip
     included, with every option the rule has, for one network and for a population's stacked rows."""
     rule = fused_module.UpdateRule(
-        **{**dict(gamma=0.99, huber=True, double_dqn=False, all_outputs=False, alpha=0.9, eps=1e-6, lr=2.5e-4), **rule}
+        **{
+            **dict(gamma=0.99, huber=True, double_dqn=False, all_outputs=False, alpha=0.9, eps=1e-6, lr=2.5e-4),
+            "torch_products": torch_products,
+            **rule,
+        }
     )
     a, b = _networks(members, 4), _networks(members, 4)
     rng = np.random.default_rng(members)
@@ -220,6 +244,29 @@ def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, 
         assert np.array_equal(losses, want_losses)
         assert np.array_equal(scratch.grad, want_grad)
         assert np.array_equal(b.q, a.q) and np.array_equal(b.square, a.square)
+
+
+def _at_offset(a, floats):
+    """A copy of a that starts `floats` float32s past a 64-byte boundary."""
+    buffer = np.empty(a.size + 32, np.float32)
+    start = (-buffer.ctypes.data // 4) % 16 + floats
+    copy = buffer[start : start + a.size].reshape(a.shape)
+    copy[...] = a
+    return copy
+
+
+@pytest.mark.parametrize(("a_shape", "b_shape"), [((3, 64, 364), (3, 364, 64)), ((3, 64, 64), (3, 64, 364))])
+def test_torch_products_do_not_depend_on_where_the_operands_lie(a_shape, b_shape):
+    """A population member's batch and a run alone's lie at other addresses: torch's BLAS (MKL) must give the same
+    bits whatever the operands' alignment, as a run's reproducibility and test_population rely on."""
+    rng = np.random.default_rng(2)
+    a, b = rng.standard_normal(a_shape, dtype=np.float32), rng.standard_normal(b_shape, dtype=np.float32)
+    want = np.empty((a_shape[0], a_shape[1], b_shape[2]), np.float32)
+    fused_module.torch_matmul(_at_offset(a, 0), _at_offset(b, 0), want)
+    for offset in (1, 3, 5, 8, 13):
+        out = _at_offset(np.zeros_like(want), offset % 4)
+        fused_module.torch_matmul(_at_offset(a, offset), _at_offset(b, 15 - offset), out)
+        assert np.array_equal(out, want), offset
 
 
 def test_the_rmsprop_step_refuses_a_strided_array():
