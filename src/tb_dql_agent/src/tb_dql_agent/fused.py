@@ -6,9 +6,8 @@ torch.optim's bookkeeping and even torch's per-op dispatch cost more than the ar
 computation on views of the torch tensors: forward, TD target, backward through the three layers and dropout. The
 matrix products are numpy's (OpenBLAS), or torch's on the same memory (`learner.products`); everything between them,
 and RMSprop, is a few compiled passes (numba) that round each operation as numpy's operations one by one would, with
-none of their per-call cost. It reads and writes
-the very parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints,
-resume and the target sync do not know which path ran.
+none of their per-call cost. It reads and writes the very parameters and the optimizer's state (`square_avg`,
+`step`) that the autograd path uses, so checkpoints, resume and the target sync do not know which path ran.
 
 The K networks of `td_update` live in flat (K, P) arrays (`FlatNetworks`), every torch parameter and RMSprop
 state tensor a view of its row, so that RMSprop is one pass over all parameters of all networks instead of
@@ -129,9 +128,9 @@ Product = Callable[[np.ndarray, np.ndarray, np.ndarray], object]  # (a, b, out):
 
 
 def torch_matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """np.matmul(a, b, out=out) for 3-D arrays by torch's bmm on the same memory. torch's CPU BLAS (MKL in the
-    x86-64 wheels) runs a K = 15 population's 64 × 364 × 64 products about 1.5 times as fast as OpenBLAS does here
-    (docs/benchmarks.md), and each member's product alike whatever K is; transposed views are passed as they are."""
+    """np.matmul(a, b, out=out) for 3-D arrays by torch's bmm on the same memory, transposed views as they are.
+    torch's CPU BLAS (MKL in the x86-64 wheels) takes a population's stacked 64 × 364 × 64 products in 37–40 µs per
+    member against OpenBLAS's 52–58 here (docs/benchmarks.md), each member's product alike whatever K is."""
     torch.bmm(torch.from_numpy(a), torch.from_numpy(b), out=torch.from_numpy(out))
     return out
 
