@@ -10,6 +10,7 @@ from torch import nn
 
 from tb_dql_agent import fused
 from tb_dql_agent.config import LearnerConfig
+from tb_dql_agent.dropout import MaskGenerator
 from tb_dql_agent.network import QNetwork, lecun_uniform_
 
 
@@ -34,8 +35,7 @@ class DQNAgent:
         # Dropout masks from a generator of the agent's own (both update paths), not torch's global one, so that many
         # agents in one process (a population) keep independent streams. It starts where the global generator stands
         # after the initialisation above, which drew every mask before: a run's numbers are the ones it had then.
-        self.dropout_generator = torch.Generator()
-        self.dropout_generator.set_state(torch.get_rng_state())
+        self.dropout_generator = MaskGenerator(torch.get_rng_state())
         # The same update with hand-written gradients where the configuration allows (fused.py); else autograd.
         self.fused = (
             fused.FusedUpdate(
@@ -122,7 +122,8 @@ class DQNAgent:
         if keep >= 1.0:
             return None
         out = np.empty((rows, self.config.hidden), dtype=np.float32)
-        return torch.from_numpy(fused.dropout_masks([self.dropout_generator], out[None], keep)[0])
+        self.dropout_generator.fill(out, keep)
+        return torch.from_numpy(out)
 
     def count_update(self) -> None:
         """After each update (a population counts its members' batched updates here): the periodic target sync."""

@@ -25,6 +25,7 @@ import torch
 from numba import njit
 from torch import nn
 
+from tb_dql_agent.dropout import MaskGenerator
 from tb_dql_agent.network import QNetwork
 
 Layers = Sequence[np.ndarray]  # w1, b1, w2, b2, w3, b3 (torch's Linear layout: weight (out, in))
@@ -65,18 +66,6 @@ def parameters(network: QNetwork) -> list[nn.Parameter]:
 def views(network: QNetwork) -> list[np.ndarray]:
     """The parameters as numpy arrays sharing the tensors' memory."""
     return [p.detach().numpy() for p in parameters(network)]
-
-
-def dropout_masks(generators: Sequence[torch.Generator], out: np.ndarray, keep: float) -> np.ndarray:
-    """Fill out[k] from generators[k] with an inverted-dropout mask, 1 / keep with probability keep and 0 otherwise,
-    drawn as torch's CPU dropout draws it (bernoulli_(keep) on the activations' shape): a run keeps the random
-    stream, and the numbers, it had when torch's global generator drew its masks."""
-    if len(generators) != out.shape[0]:
-        raise ValueError(f"dropout masks: {len(generators)} generators for {out.shape[0]} members")
-    for generator, member in zip(generators, out, strict=True):  # numpy rows: iterating a tensor unbinds it
-        torch.from_numpy(member).bernoulli_(keep, generator=generator)
-    out /= np.float32(keep)
-    return out
 
 
 def _t(a: np.ndarray) -> np.ndarray:
@@ -467,7 +456,7 @@ class FusedUpdate:
         target: QNetwork,
         optimizer: torch.optim.RMSprop,
         rule: UpdateRule,
-        dropout_generator: torch.Generator,
+        dropout_generator: MaskGenerator,
     ):
         self.q, self.target, self.optimizer, self.rule = q, target, optimizer, rule
         self.keep = 1.0 - q.dropout.p
@@ -499,7 +488,8 @@ class FusedUpdate:
         shape = (rows, self.q_layers[2].shape[0])
         if self._mask is None or self._mask.shape != shape:
             self._mask = np.empty(shape, dtype=np.float32)
-        return dropout_masks([self.dropout_generator], self._mask[None], self.keep)[0]
+        self.dropout_generator.fill(self._mask, self.keep)
+        return self._mask
 
     def __call__(
         self,

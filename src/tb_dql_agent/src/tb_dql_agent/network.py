@@ -36,7 +36,7 @@ class QNetwork(nn.Module):
         return self.body[4]
 
     def forward(self, obs: torch.Tensor, dropout_mask: torch.Tensor | None = None) -> torch.Tensor:
-        """dropout_mask: the training step's mask (0 or 1 / keep per unit, fused.dropout_mask), applied in place of
+        """dropout_mask: the training step's mask (0 or 1 / keep per unit, dropout.py), applied in place of
         the Dropout layer, so that the mask comes from the agent's own generator in both update paths."""
         h = self.body(obs) if dropout_mask is None else self.body[:4](obs) * dropout_mask
         if not self.dueling:

@@ -19,6 +19,7 @@ import numpy as np
 from tb_common.config import ConfigError
 from tb_dql_agent import fused
 from tb_dql_agent.config import TrainConfig
+from tb_dql_agent.dropout import dropout_masks
 from tb_dql_agent.metrics import EpisodeMetrics
 from tb_dql_agent.replay import Batch, ReplayBuffer
 from tb_dql_agent.trainer import EpisodeSteps, RunFiles, Trainer
@@ -106,7 +107,7 @@ class Population:
         shape = (len(members), rows, self.networks.layout.shapes[2][0])
         if self._masks is None or self._masks.shape != shape:
             self._masks = np.empty(shape, dtype=np.float32)
-        return fused.dropout_masks([self.agents[k].dropout_generator for k in members], self._masks, self.keep)
+        return dropout_masks([self.agents[k].dropout_generator for k in members], self._masks, self.keep)
 
     def _batch(self, n: int) -> Batch:
         """The stacked batch of n members (obs, action, reward, next_obs, done), allocated once per n."""

@@ -8,6 +8,7 @@ The arrays are allocated with np.zeros, whose pages the OS maps lazily: a short 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 Batch = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # obs, action, reward, next_obs, done
 
@@ -67,32 +68,25 @@ class ReplayBuffer:
         given (a population's stacked batch), else new ones."""
         if self.count < batch:
             raise ValueError(f"replay: asked for {batch} transitions, only {self.count} stored")
-        picked = np.empty(0, dtype=np.int64)
-        while picked.size < batch:
-            cand = self.rng.integers(0, self.filled, size=2 * batch)
-            picked = np.concatenate([picked, cand[self.valid[cand]]])
-        idx = picked[:batch]
+        idx, have = np.empty(batch, dtype=np.int64), 0
+        while have < batch:  # uniform over the stored transitions: candidates on invalid slots are drawn again
+            have = _keep_valid(self.rng.integers(0, self.filled, size=2 * batch), self.valid, idx, have)
         if out is None:
-            return (
-                self.obs[idx].astype(np.float32, copy=False),
-                self.action[idx],
-                self.reward[idx],
-                self.obs[self.next_slot[idx]].astype(np.float32, copy=False),
-                self.done[idx],
+            d = self.obs_dim
+            out = (
+                np.empty((batch, d), np.float32),
+                np.empty(batch, np.int64),
+                np.empty(batch, np.float32),
+                np.empty((batch, d), np.float32),
+                np.empty(batch, np.float32),
             )
         obs, action, reward, next_obs, done = out
-        # mode="clip": every index is in range by construction, and take's default mode ("raise") writes into a
-        # temporary first and then copies it to `out`
-        following = self.next_slot.take(idx, mode="clip")
         if self.obs.dtype == obs.dtype:
-            self.obs.take(idx, axis=0, out=obs, mode="clip")
-            self.obs.take(following, axis=0, out=next_obs, mode="clip")
+            _gather(self.obs, self.action, self.reward, self.done, self.next_slot, idx, *out)
         else:  # float16 storage: cast while copying
-            obs[...] = self.obs[idx]
-            next_obs[...] = self.obs[following]
-        self.action.take(idx, out=action, mode="clip")
-        self.reward.take(idx, out=reward, mode="clip")
-        self.done.take(idx, out=done, mode="clip")
+            following = self.next_slot[idx]
+            obs[...], next_obs[...] = self.obs[idx], self.obs[following]
+            action[...], reward[...], done[...] = self.action[idx], self.reward[idx], self.done[idx]
         return out
 
     def state_dict(self) -> dict:
@@ -117,3 +111,31 @@ class ReplayBuffer:
         for key in ("obs", "action", "reward", "done", "next_slot", "valid"):
             getattr(self, key)[:filled] = np.asarray(state[key])
         self.write, self.filled, self.count, self._last_next = write, filled, count, last_next
+
+
+# Compiled: a batch is a few kilobytes from scattered slots, and numpy's fancy indexing costs more per call than the
+# copying.
+@njit(cache=True)
+def _keep_valid(candidates, valid, idx, have):  # pragma: no cover - compiled
+    """Append the candidates on valid slots to idx[have:] in order, until it is full; the new count."""
+    for c in candidates:
+        if have == idx.shape[0]:
+            break
+        if valid[c]:
+            idx[have] = c
+            have += 1
+    return have
+
+
+@njit(cache=True)
+def _gather(
+    store, action, reward, done, next_slot, idx, obs_out, action_out, reward_out, next_out, done_out
+):  # pragma: no cover
+    for i in range(idx.shape[0]):
+        slot = idx[i]
+        following = next_slot[slot]
+        obs_out[i, :] = store[slot]
+        next_out[i, :] = store[following]
+        action_out[i] = action[slot]
+        reward_out[i] = reward[slot]
+        done_out[i] = done[slot]

@@ -144,7 +144,7 @@ class Trainer:
         was_assisted = False
         assigned = 1
         episode_return = 0.0
-        loss_sum, updates = torch.zeros(()), 0
+        loss_sum, updates = np.float32(0.0), 0  # summed in float32, the rounding of the documented loss column
         max_q_sum, greedy_steps = 0.0, 0
         continues = False
         while True:
@@ -193,7 +193,7 @@ class Trainer:
                     self.takeover_penalty.store(obs, credited, reward, next_obs, terminal, continues)
                     continues = True
                 if len(self.replay) >= cfg.learner.learning_starts:
-                    loss_sum += yield self.replay
+                    loss_sum += np.float32((yield self.replay))
                     updates += 1
             if self.on_step:
                 self.on_step(

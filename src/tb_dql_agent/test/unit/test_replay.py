@@ -54,3 +54,43 @@ def test_a_million_transitions_fit_and_a_short_run_touches_little():
         rb.add(np.ones(364, np.float32), 0, 0.0, np.ones(364, np.float32), False, continues=t > 0)
     assert rss_bytes() - before < 100e6  # pages are only mapped as they are written
     assert ReplayBuffer(1_000_000, 364, dtype="float16").nbytes < 0.8e9
+
+
+def sample_numpy(rb, batch):
+    """Replay sampling as numpy's indexing: the reference of the compiled passes."""
+    picked = np.empty(0, dtype=np.int64)
+    while picked.size < batch:
+        cand = rb.rng.integers(0, rb.filled, size=2 * batch)
+        picked = np.concatenate([picked, cand[rb.valid[cand]]])
+    idx = picked[:batch]
+    return rb.obs[idx], rb.action[idx], rb.reward[idx], rb.obs[rb.next_slot[idx]], rb.done[idx]
+
+
+@pytest.mark.parametrize("into", [False, True])
+def test_compiled_sampling_draws_and_copies_as_numpy_indexing(into):
+    rb = ReplayBuffer(50, 6, seed=4)
+    rng = np.random.default_rng(0)
+    for t in range(130):  # wrapped around, with invalid slots between episodes
+        rb.add(
+            rng.standard_normal(6).astype(np.float32),
+            t % 5,
+            float(t),
+            rng.standard_normal(6).astype(np.float32),
+            t % 11 == 10,
+            continues=t % 11 != 0,
+        )
+    out = tuple(
+        np.empty((16, 6) if i in (0, 3) else 16, dt)
+        for i, dt in enumerate([np.float32, np.int64, np.float32, np.float32, np.float32])
+    )
+    for _ in range(20):
+        state = rb.rng.bit_generator.state
+        want = sample_numpy(rb, 16)
+        rb.rng.bit_generator.state = state
+        got = rb.sample(16, out if into else None)
+        for g, w in zip(got, want, strict=True):
+            assert g.dtype == w.dtype and np.array_equal(g, w)
+        after = rb.rng.bit_generator.state
+        rb.rng.bit_generator.state = state
+        sample_numpy(rb, 16)
+        assert rb.rng.bit_generator.state == after  # the same draws, so a run's stream goes on as before

@@ -7,6 +7,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numba import njit
 
 from tb_stage_sim.config import LidarConfig
 from tb_stage_sim.raycast import cast_rays
@@ -35,11 +36,7 @@ class Lidar:
     def true_ranges(self, x: float, y: float, th: float, world: World) -> np.ndarray:
         """Exact distances from base_scan along each beam (inf beyond range_max); a view reused by the next call."""
         ox, oy = self.origin(x, y, th)
-        c, s = math.cos(th), math.sin(th)
-        np.multiply(self._cos, c, out=self._dirx)
-        self._dirx -= s * self._sin
-        np.multiply(self._cos, s, out=self._diry)
-        self._diry += c * self._sin
+        _rotate(self._cos, self._sin, math.cos(th), math.sin(th), self._dirx, self._diry)
         cast_rays(
             ox,
             oy,
@@ -64,13 +61,52 @@ class Lidar:
                 self._layouts[n] = Lidar(dataclasses.replace(cfg, beams=n, beams_spread=0))
             return self._layouts[n].measure(x, y, th, world, rng)
         ranges = self.true_ranges(x, y, th, world)
-        hit = np.isfinite(ranges)
-        measured = np.where(hit, ranges, 0.0)
-        if cfg.noise_std > 0 or cfg.noise_rel > 0:
-            if cfg.noise_split > 0:
-                sigma = np.where(measured < cfg.noise_split, cfg.noise_std, cfg.noise_rel * measured)
+        noisy = cfg.noise_std > 0 or cfg.noise_rel > 0
+        normals = rng.standard_normal(cfg.beams) if noisy else _NO_NOISE
+        out = np.empty(cfg.beams, dtype=np.float32)
+        _measure(
+            ranges,
+            normals,
+            noisy,
+            cfg.noise_std,
+            cfg.noise_rel,
+            cfg.noise_split,
+            cfg.range_min,
+            cfg.range_max,
+            self.no_return_value,
+            out,
+        )
+        return out
+
+
+_NO_NOISE = np.zeros(1)
+
+
+# One compiled pass each instead of a dozen numpy operations per scan; every operation is the one numpy's
+# measure_numpy (test_lidar) does, in its order and precision, so a seed's scans are the same bits.
+@njit(cache=True)
+def _rotate(cos, sin, c, s, dirx, diry):  # pragma: no cover - compiled
+    """The beams' world directions for a heading with cosine c and sine s."""
+    for k in range(cos.shape[0]):
+        dirx[k] = cos[k] * c - s * sin[k]
+        diry[k] = cos[k] * s + c * sin[k]
+
+
+@njit(cache=True)
+def _measure(
+    ranges, normals, noisy, noise_std, noise_rel, noise_split, range_min, range_max, no_return, out
+):  # pragma: no cover
+    """The exact ranges with the beams' noise (normals: one draw per beam), as float32; a beam that hits
+    nothing, or whose noisy range falls outside [range_min, range_max], reads no_return."""
+    for k in range(ranges.shape[0]):
+        r = ranges[k]
+        hit = math.isfinite(r)
+        measured = r if hit else 0.0
+        if noisy:
+            if noise_split > 0:
+                sigma = noise_std if measured < noise_split else noise_rel * measured
             else:
-                sigma = cfg.noise_std + cfg.noise_rel * measured
-            measured += rng.standard_normal(cfg.beams) * sigma
-        valid = hit & (measured >= cfg.range_min) & (measured <= cfg.range_max)
-        return np.where(valid, measured, self.no_return_value).astype(np.float32)
+                sigma = noise_std + noise_rel * measured
+            measured += normals[k] * sigma
+        valid = hit and range_min <= measured <= range_max
+        out[k] = np.float32(measured if valid else no_return)

@@ -116,3 +116,46 @@ def test_an_lds02_scan_has_a_count_of_its_own_each_time_and_covers_the_circle(ar
 def test_a_spread_as_large_as_the_count_is_a_clear_error():
     with pytest.raises(ConfigError, match="lidar.beams_spread: expected < lidar.beams"):
         LidarConfig(beams=20, beams_spread=20)
+
+
+def measure_numpy(lidar, x, y, th, world, rng):
+    """The scan as numpy operations one by one: the reference of the compiled passes in lidar.py."""
+    cfg = lidar.config
+    c, s = math.cos(th), math.sin(th)
+    dirx = np.multiply(lidar._cos, c)
+    dirx -= s * lidar._sin
+    diry = np.multiply(lidar._cos, s)
+    diry += c * lidar._sin
+    ranges = lidar.true_ranges(x, y, th, world)
+    assert np.array_equal(lidar._dirx, dirx) and np.array_equal(lidar._diry, diry)
+    hit = np.isfinite(ranges)
+    measured = np.where(hit, ranges, 0.0)
+    if cfg.noise_std > 0 or cfg.noise_rel > 0:
+        if cfg.noise_split > 0:
+            sigma = np.where(measured < cfg.noise_split, cfg.noise_std, cfg.noise_rel * measured)
+        else:
+            sigma = cfg.noise_std + cfg.noise_rel * measured
+        measured += rng.standard_normal(cfg.beams) * sigma
+    valid = hit & (measured >= cfg.range_min) & (measured <= cfg.range_max)
+    return np.where(valid, measured, lidar.no_return_value).astype(np.float32)
+
+
+@pytest.mark.parametrize(
+    "lidar",
+    [
+        {},
+        {"noise_std": 0.015, "noise_rel": 0.01},
+        {"noise_std": 0.01, "noise_rel": 0.035, "noise_split": 0.5, "no_return": "zero"},
+        {"noise_std": 0.3, "range_min": 0.5, "range_max": 2.5},
+    ],
+)
+def test_compiled_scan_equals_numpy_operations_bit_for_bit(maze, lidar):
+    sim = Simulator(maze, SimConfig(lidar=LidarConfig(**lidar)), seed=5)
+    reference = np.random.default_rng(5)
+    reference.bit_generator.state = sim.rng.bit_generator.state
+    for i in range(60):
+        sim.step(0.2, 2.0 * math.sin(i / 5))
+        want = measure_numpy(sim.lidar, sim._x, sim._y, sim._th, sim.world, reference)
+        got = sim.scan()
+        assert got.dtype == np.float32
+        assert np.array_equal(got, want) and np.array_equal(np.isinf(got), np.isinf(want))

@@ -1,0 +1,129 @@
+"""Dropout masks from a random stream of each agent's own: torch's CPU generator, stepped in compiled code.
+
+A mask is torch's bernoulli_(keep) on the activations' shape, which on the CPU draws two 32-bit numbers of the
+generator's mt19937 per element and keeps it where their 53-bit uniform falls below keep (ATen's
+bernoulli_distribution<double>). torch runs that loop at about 10 ns an element, a tenth of a population member's
+step; `MaskGenerator` keeps the same mt19937 state and runs the same draws as one compiled pass, so a run's masks,
+and its numbers, are the ones torch's generator gives (test_dropout compares them with torch's bit for bit). Its
+state reads and writes as torch.Generator's (`get_state`, `set_state`: the ByteTensor of ATen's
+CPUGeneratorImplState), which is what checkpoints hold.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import torch
+from numba import njit
+
+# ATen's CPUGeneratorImplState: the legacy POD (int64 initial seed, int32 left, int32 seeded, uint64 next,
+# uint64 state[624], the double normal cache) and the float normal cache, 5056 bytes in all.
+_STATE_BYTES = 5056
+_LEFT, _SEEDED, _NEXT, _STATE = 8, 12, 16, 24
+_N = 624
+
+
+class MaskGenerator:
+    """A torch.Generator's dropout stream: get_state/set_state as torch's, masks drawn as bernoulli_ draws them."""
+
+    def __init__(self, state: torch.Tensor | None = None):
+        self._raw = bytearray(torch.Generator().get_state().numpy().tobytes())
+        self._mt = np.empty(_N, dtype=np.int64)  # the 32-bit words; int64 keeps the kernel's arithmetic in one type
+        self._cursor = np.empty(2, dtype=np.int64)  # the engine's left and next
+        self.set_state(torch.get_rng_state() if state is None else state)
+
+    def set_state(self, state: torch.Tensor) -> None:
+        raw = state.numpy().tobytes()
+        if len(raw) != _STATE_BYTES:
+            raise ValueError(
+                f"dropout generator state: expected {_STATE_BYTES} bytes (torch's CPU generator), " f"got {len(raw)}"
+            )
+        left, seeded = np.frombuffer(raw, np.int32, 2, _LEFT)
+        nxt = int(np.frombuffer(raw, np.uint64, 1, _NEXT)[0])
+        if not seeded or not 0 < left <= _N or nxt + left - 1 > _N:
+            raise ValueError(f"dropout generator state: not a seeded mt19937 (left {left}, next {nxt})")
+        self._raw[:] = raw
+        self._mt[:] = np.frombuffer(raw, np.uint64, _N, _STATE)
+        self._cursor[:] = (left, nxt)
+
+    def get_state(self) -> torch.Tensor:
+        raw = self._raw
+        raw[_LEFT : _LEFT + 4] = np.int32(self._cursor[0]).tobytes()
+        raw[_NEXT : _NEXT + 8] = np.uint64(self._cursor[1]).tobytes()
+        raw[_STATE : _STATE + 8 * _N] = self._mt.astype(np.uint64).tobytes()
+        return torch.frombuffer(bytearray(raw), dtype=torch.uint8)
+
+    def fill(self, out: np.ndarray, keep: float) -> None:
+        """out (float32, contiguous) ← the inverted-dropout mask: 1 / keep with probability keep, else 0."""
+        if out.dtype != np.float32 or not out.flags.c_contiguous:
+            raise ValueError(f"dropout mask: expected a contiguous float32 array, got {out.dtype} {out.strides}")
+        threshold = math.ceil(keep * 2.0**53)  # exact: a power of two times a double, then its ceiling
+        _bernoulli(self._mt, self._cursor, out.reshape(-1), threshold, np.float32(1.0) / np.float32(keep))
+
+
+def dropout_masks(generators: Sequence[MaskGenerator], out: np.ndarray, keep: float) -> np.ndarray:
+    """Fill out[k] from generators[k] with an inverted-dropout mask (the K members of a population)."""
+    if len(generators) != out.shape[0]:
+        raise ValueError(f"dropout masks: {len(generators)} generators for {out.shape[0]} members")
+    for generator, member in zip(generators, out, strict=True):
+        generator.fill(member, keep)
+    return out
+
+
+@njit(cache=True)
+def _twist(mt, i, j, k):  # pragma: no cover - compiled
+    """Word i from words i and j (its successor) and k (397 on), mt19937's recurrence."""
+    y = (mt[i] & 0x80000000) | (mt[j] & 0x7FFFFFFF)
+    mt[i] = mt[k] ^ (y >> 1) ^ (0x9908B0DF if mt[j] & 1 else 0)
+
+
+@njit(cache=True)
+def _regenerate(mt):  # pragma: no cover - compiled
+    """The next 624 words of the stream, in place (ATen's MT19937RNGEngine::next_state); the indices wrap by
+    splitting the loop, not by a modulo per word."""
+    m = 397
+    for i in range(_N - m):
+        _twist(mt, i, i + 1, i + m)
+    for i in range(_N - m, _N - 1):
+        _twist(mt, i, i + 1, i + m - _N)
+    _twist(mt, _N - 1, 0, m - 1)
+
+
+@njit(cache=True)
+def _temper(y):  # pragma: no cover - compiled
+    y ^= y >> 11
+    y ^= (y << 7) & 0x9D2C5680
+    y ^= (y << 15) & 0xEFC60000
+    return y ^ (y >> 18)
+
+
+@njit(cache=True)
+def _draw(mt, cursor, words):  # pragma: no cover - compiled
+    """words ← the stream's next len(words) tempered 32-bit numbers. ATen's engine steps `left` down and `next`
+    up by one a word and regenerates the state on the word that takes left to 0; with state (left, next) the
+    words up to that one are mt[next : next + left - 1], so they are taken a block at a time."""
+    left, nxt = cursor[0], cursor[1]
+    pos = 0
+    while pos < words.shape[0]:
+        if left == 1:  # the next word regenerates: it is mt[0] of the new state, and left becomes _N
+            _regenerate(mt)
+            left, nxt = _N + 1, 0
+        take = min(left - 1, words.shape[0] - pos)
+        for j in range(take):
+            words[pos + j] = _temper(mt[nxt + j])
+        pos, left, nxt = pos + take, left - take, nxt + take
+    cursor[0], cursor[1] = left, nxt
+
+
+@njit(cache=True)
+def _bernoulli(mt, cursor, out, threshold, scale):  # pragma: no cover - compiled
+    """out[i] = scale where the i-th uniform lies below p, else 0. A uniform is two words, the first's low 21 bits
+    above the second's 32, over 2^53 (ATen's random64 and uniform_real): below p exactly when those 53 bits
+    are below threshold = ⌈p · 2^53⌉, an integer comparison."""
+    words = np.empty(2 * out.shape[0], dtype=np.int64)
+    _draw(mt, cursor, words)
+    for i in range(out.shape[0]):
+        bits = ((words[2 * i] & 0x1FFFFF) << 32) | words[2 * i + 1]
+        out[i] = scale if bits < threshold else np.float32(0.0)
