@@ -56,13 +56,13 @@ class DQNAgent:
             else None
         )
 
-    @torch.no_grad()
     def q_values(self, obs: np.ndarray) -> np.ndarray:
-        if self.fused is not None:
+        if self.fused is not None:  # numpy's products: no graph to keep out of (the decorator costs a step's 1 %)
             return self.fused.q_values(obs)
-        self._obs[0] = torch.from_numpy(obs)
-        self.q.eval()  # acting never uses dropout
-        return self.q(self._obs)[0].numpy()
+        with torch.no_grad():
+            self._obs[0] = torch.from_numpy(obs)
+            self.q.eval()  # acting never uses dropout
+            return self.q(self._obs)[0].numpy()
 
     def greedy(self, obs: np.ndarray) -> int:
         return int(np.argmax(self.q_values(obs)))  # the first of equal maxima, as torch's argmax
@@ -74,8 +74,9 @@ class DQNAgent:
         if rng.random() < epsilon:
             return int(rng.integers(self.n_actions))
         q = self.q_values(obs)
-        self.last_max_q = float(q.max())
-        return int(np.argmax(q))
+        best = int(np.argmax(q))
+        self.last_max_q = float(q[best])  # q.max(): argmax's first maximum, or its first NaN, as max propagates it
+        return best
 
     @property
     def bootstraps_online(self) -> bool:

@@ -134,8 +134,10 @@ def _gather(
     for i in range(idx.shape[0]):
         slot = idx[i]
         following = next_slot[slot]
-        obs_out[i, :] = store[slot]
-        next_out[i, :] = store[following]
+        for j in range(store.shape[1]):  # element loops: a row slice's assignment copies at half the speed
+            obs_out[i, j] = store[slot, j]
+        for j in range(store.shape[1]):
+            next_out[i, j] = store[following, j]
         action_out[i] = action[slot]
         reward_out[i] = reward[slot]
         done_out[i] = done[slot]
