@@ -2,11 +2,11 @@
 
 A mask is torch's bernoulli_(keep) on the activations' shape, which on the CPU draws two 32-bit numbers of the
 generator's mt19937 per element and keeps it where their 53-bit uniform falls below keep (ATen's
-bernoulli_distribution<double>). torch runs that loop at about 10 ns an element, a tenth of a population member's
-step; `MaskGenerator` keeps the same mt19937 state and runs the same draws as one compiled pass, so a run's masks,
-and its numbers, are the ones torch's generator gives (test_dropout compares them with torch's bit for bit). Its
-state reads and writes as torch.Generator's (`get_state`, `set_state`: the ByteTensor of ATen's
-CPUGeneratorImplState), which is what checkpoints hold.
+bernoulli_distribution<double>). torch runs that loop at about 9 ns an element (≈ 38 µs a 64 × 64 mask, 6–7 % of
+a population member's step); `MaskGenerator` keeps the same mt19937 state and runs the same draws as one compiled
+pass, so a run's masks, and its numbers, are the ones torch's generator gives (test_dropout compares them with
+torch's bit for bit). Its state reads and writes as torch.Generator's (`get_state`, `set_state`: the ByteTensor
+of ATen's CPUGeneratorImplState), which is what checkpoints hold.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from numba import njit
 # ATen's CPUGeneratorImplState: the legacy POD (int64 initial seed, int32 left, int32 seeded, uint64 next,
 # uint64 state[624], the double normal cache) and the float normal cache, 5056 bytes in all.
 _STATE_BYTES = 5056
-_LEFT, _SEEDED, _NEXT, _STATE = 8, 12, 16, 24
+_LEFT, _NEXT, _STATE = 8, 16, 24  # byte offsets; `seeded` follows `left`
 _N = 624
 
 
@@ -38,7 +38,7 @@ class MaskGenerator:
         raw = state.numpy().tobytes()
         if len(raw) != _STATE_BYTES:
             raise ValueError(
-                f"dropout generator state: expected {_STATE_BYTES} bytes (torch's CPU generator), " f"got {len(raw)}"
+                f"dropout generator state: expected {_STATE_BYTES} bytes (torch's CPU generator), got {len(raw)}"
             )
         left, seeded = np.frombuffer(raw, np.int32, 2, _LEFT)
         nxt = int(np.frombuffer(raw, np.uint64, 1, _NEXT)[0])
