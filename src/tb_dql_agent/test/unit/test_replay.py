@@ -86,11 +86,9 @@ def test_compiled_sampling_draws_and_copies_as_numpy_indexing(into):
     for _ in range(20):
         state = rb.rng.bit_generator.state
         want = sample_numpy(rb, 16)
+        drawn = rb.rng.bit_generator.state
         rb.rng.bit_generator.state = state
         got = rb.sample(16, out if into else None)
         for g, w in zip(got, want, strict=True):
             assert g.dtype == w.dtype and np.array_equal(g, w)
-        after = rb.rng.bit_generator.state
-        rb.rng.bit_generator.state = state
-        sample_numpy(rb, 16)
-        assert rb.rng.bit_generator.state == after  # the same draws, so a run's stream goes on as before
+        assert rb.rng.bit_generator.state == drawn  # the same draws, so a run's stream goes on as before
