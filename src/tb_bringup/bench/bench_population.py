@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Population training throughput with Fig. 4's settings (arena_4x4, the default config; 3 methods × 5 seeds):
 the runs as populations over P processes, then one agent alone, in one session on this machine. Agent env-steps/s
-are summed over the members (each step has its update once 64 transitions are stored)."""
+are summed over the members (each step has its update once 64 transitions are stored). --updates-only times the
+members' updates alone on filled replay memories: the ceiling the update sets, whatever the rest of a step costs."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+
+import numpy as np
 
 from tb_dql_agent.config import METHODS, PRODUCTS, LearnerConfig, default_config_path, load_config
 
@@ -47,6 +50,31 @@ def population(runs: list[tuple[str, int]], episodes: int, products: str) -> tup
         started = time.perf_counter()
         train_population(files)
         return sum(f.trainer.env_steps for f in files), time.perf_counter() - started
+
+
+def updates_only(
+    runs: list[tuple[str, int]], rows: int, products: str, small_pages: bool = False, calls: int = 3000
+) -> tuple[int, float]:
+    """The members' updates and nothing else (no simulator, no acting, no episode loop), each replay memory holding
+    `rows` transitions: what the update's products, masks and sampling alone allow. small_pages: the replay
+    memories as plain np.zeros arrays, without the huge-page advice (the comparison)."""
+    from tb_dql_agent import replay
+    from tb_dql_agent.population import Population
+
+    if small_pages:
+        replay.lazy_zeros = lambda shape, dtype: np.zeros(shape, dtype)  # this worker process only
+    members = trainers(runs, 1, products)
+    pool = np.random.default_rng(0).random((1000, members[0].task.obs_dim), dtype=np.float32)
+    for t in members:
+        for i in range(rows):  # episodes of 500 steps, as the replay holds them
+            t.replay.add(pool[i % 1000], i % 5, 1.0, pool[(i + 1) % 1000], i % 500 == 499, continues=i % 500 != 0)
+    population = Population(members)
+    everyone, replays = list(range(len(members))), [t.replay for t in members]
+    population.update(everyone, replays)
+    started = time.perf_counter()
+    for _ in range(calls):
+        population.update(everyone, replays)
+    return calls * len(members), time.perf_counter() - started
 
 
 def alone(run: tuple[str, int], episodes: int, products: str) -> tuple[int, float]:
@@ -126,6 +154,18 @@ def main() -> None:
         help="train the runs as one population in this process under cProfile, write its stats to FILE and print "
         "the microseconds per member step of the update's parts and the simulator (nothing else measured)",
     )
+    p.add_argument(
+        "--updates-only",
+        type=int,
+        metavar="ROWS",
+        help="time the members' updates alone, each replay memory filled with ROWS transitions, in --processes "
+        "processes at once: the ceiling the update sets, whatever the rest of a step costs",
+    )
+    p.add_argument(
+        "--small-pages",
+        action="store_true",
+        help="with --updates-only: replay memories without the huge-page advice (replay.py), to compare",
+    )
     args = p.parse_args()
     runs = [(m, s) for s in range(args.seeds) for m in METHODS]
     if args.profile:
@@ -133,6 +173,25 @@ def main() -> None:
         return
     size = -(-len(runs) // args.processes)
     groups = [runs[i : i + size] for i in range(0, len(runs), size)]
+    if args.updates_only:
+        with ProcessPoolExecutor(max_workers=args.processes) as pool:
+            timed = list(
+                pool.map(
+                    updates_only,
+                    groups,
+                    [args.updates_only] * len(groups),
+                    [args.products] * len(groups),
+                    [args.small_pages] * len(groups),
+                )
+            )
+        for g, (s, t) in zip(groups, timed, strict=True):
+            print(f"population of {len(g)}: {s} updates in {t:.1f} s ({1e6 * t / s:.0f} us per member update)")
+        print(
+            f"members={len(runs)} processes={args.processes} products={args.products} rows={args.updates_only} "
+            f"small_pages={int(args.small_pages)} "
+            f"update_ceiling_agent_steps_per_s={sum(s / t for s, t in timed):.0f}"
+        )
+        return
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.processes) as pool:
         results = list(pool.map(population, groups, [args.episodes] * len(groups), [args.products] * len(groups)))

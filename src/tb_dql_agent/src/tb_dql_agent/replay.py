@@ -2,15 +2,35 @@
 
 A transition lives at the slot of its observation s; s' is the observation in `next_slot`. Consecutive steps of an
 episode share slots (s' of step t is s of step t+1), so a run of T steps in E episodes uses T + E observation slots.
-The arrays are allocated with np.zeros, whose pages the OS maps lazily: a short run only touches what it fills.
+The arrays are anonymous memory maps, whose pages the OS maps lazily (a short run only touches what it fills), in
+huge pages where the kernel offers them: sampling reads rows scattered over hundreds of megabytes, and with 4 KiB pages
+nearly every row is a TLB miss (docs/benchmarks.md, "Replay memory in huge pages").
 """
 
 from __future__ import annotations
 
+import mmap
+
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 Batch = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # obs, action, reward, next_obs, done
+
+
+def lazy_zeros(shape: tuple[int, ...], dtype: npt.DTypeLike) -> np.ndarray:
+    """A zeroed array in an anonymous map of its own, advised into transparent huge pages (Linux's
+    MADV_HUGEPAGE; a kernel without them, or with them off, keeps its small pages: only the speed differs)."""
+    dtype = np.dtype(dtype)
+    nbytes = max(int(np.prod(shape)) * dtype.itemsize, 1)
+    region = mmap.mmap(-1, nbytes, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    advice = getattr(mmap, "MADV_HUGEPAGE", None)
+    if advice is not None:
+        try:
+            region.madvise(advice)
+        except OSError:  # EINVAL: a kernel built without transparent huge pages
+            pass
+    return np.frombuffer(region, dtype=dtype, count=int(np.prod(shape))).reshape(shape)
 
 
 class ReplayBuffer:
@@ -20,12 +40,12 @@ class ReplayBuffer:
         if dtype not in ("float32", "float16"):
             raise ValueError(f"replay dtype: expected 'float32' or 'float16', got {dtype!r}")
         self.capacity, self.obs_dim = capacity, obs_dim
-        self.obs = np.zeros((capacity, obs_dim), dtype=dtype)
-        self.action = np.zeros(capacity, dtype=np.int64)
-        self.reward = np.zeros(capacity, dtype=np.float32)
-        self.done = np.zeros(capacity, dtype=np.float32)
-        self.next_slot = np.zeros(capacity, dtype=np.int64)
-        self.valid = np.zeros(capacity, dtype=bool)
+        self.obs = lazy_zeros((capacity, obs_dim), dtype)
+        self.action = lazy_zeros((capacity,), np.int64)
+        self.reward = lazy_zeros((capacity,), np.float32)
+        self.done = lazy_zeros((capacity,), np.float32)
+        self.next_slot = lazy_zeros((capacity,), np.int64)
+        self.valid = lazy_zeros((capacity,), bool)
         self.rng = np.random.default_rng(seed)
         self.write = 0  # next slot to fill
         self.filled = 0  # slots ever written, capped at capacity

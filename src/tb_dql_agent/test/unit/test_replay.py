@@ -92,3 +92,29 @@ def test_compiled_sampling_draws_and_copies_as_numpy_indexing(into):
         for g, w in zip(got, want, strict=True):
             assert g.dtype == w.dtype and np.array_equal(g, w)
         assert rb.rng.bit_generator.state == drawn  # the same draws, so a run's stream goes on as before
+
+
+def huge_pages_offered() -> bool:
+    try:
+        with open("/sys/kernel/mm/transparent_hugepage/enabled") as f:
+            return "[never]" not in f.read()
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not huge_pages_offered(), reason="the kernel offers no transparent huge pages")
+def test_the_observations_lie_in_huge_pages():
+    rb = ReplayBuffer(100_000, 364)
+    for t in range(20_000):  # 29 MB of observations
+        rb.add(np.ones(364, np.float32), 0, 0.0, np.ones(364, np.float32), False, continues=t > 0)
+    start = rb.obs.__array_interface__["data"][0]
+    huge_kb, inside = 0, False
+    with open(f"/proc/{os.getpid()}/smaps") as f:
+        for line in f:
+            head = line.split()[0]
+            if "-" in head and not head.endswith(":"):
+                low, high = (int(v, 16) for v in head.split("-"))
+                inside = low <= start < high
+            elif inside and head == "AnonHugePages:":
+                huge_kb = int(line.split()[1])
+    assert huge_kb >= 16 * 1024, f"the observations' map holds {huge_kb} kB of huge pages"
