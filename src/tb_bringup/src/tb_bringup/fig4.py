@@ -13,6 +13,7 @@ import json
 import os
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,7 @@ from tb_bringup.results import (
 )
 from tb_common.config import ConfigError
 from tb_dql_agent.config import METHODS, default_config_path
-from tb_dql_agent.population import check_memory
+from tb_dql_agent.population import HANDOFF_MIN_EPISODES, check_memory
 from tb_stage_sim.config import noise_profiles
 
 CONVERGENCE_WINDOW = 50  # episodes of the windowed goal rate whose 90 % of final value marks convergence
@@ -45,8 +46,17 @@ def run_overrides(method: str, seed: int, episodes: int) -> dict:
     return {"run": {"seed": seed, "episodes": episodes}, "exploration": {"method": method}}
 
 
-def run_group(config_path: str, variant: Variant, runs: list[tuple[str, int]], episodes: int, out: str) -> str:
-    """Train (or resume) these (method, seed) runs as one population in this process."""
+def run_group(
+    config_path: str,
+    variant: Variant,
+    runs: list[tuple[str, int]],
+    episodes: int,
+    out: str,
+    min_left: int = 0,
+    handoff: str | None = None,
+) -> str:
+    """Train (or resume) these (method, seed) runs as one population in this process. handoff: the folder of the
+    sweep's FileHandoff, through which members with at least min_left episodes left are handed on."""
     from tb_bringup.train import build, greedy_evaluation
     from tb_dql_agent.population import train_population
     from tb_dql_agent.trainer import RunFiles
@@ -58,11 +68,40 @@ def run_group(config_path: str, variant: Variant, runs: list[tuple[str, int]], e
         trainer = build(config, sim_config)
         greedy = greedy_evaluation(config, sim_config)
         files.append(RunFiles(trainer, Path(out) / f"{method}_s{seed}", resume=True, greedy=greedy))
+    channel = sweep.FileHandoff(handoff) if handoff is not None else None
     started = time.monotonic()
-    train_population(files)
-    steps = sum(f.trainer.env_steps for f in files)
-    names = ", ".join(f"{m} seed {s}" for m, s in runs)
-    return f"{names}: {steps} steps in {time.monotonic() - started:.0f} s"
+    train_population(files, handoff=channel, min_left=min_left)
+    steps = sum(f.trainer.env_steps - f.steps_at_open for f in files)  # this process's, not those resumed from
+    line = f"{group_name(runs)}: {steps} steps in {time.monotonic() - started:.0f} s"
+    if channel is not None and channel.members:
+        line += f"; handed on {group_name([runs[k] for k in channel.members])}"
+    return line
+
+
+def group_name(runs: list[tuple[str, int]]) -> str:
+    return ", ".join(f"{m} seed {s}" for m, s in runs)
+
+
+def group_task(
+    config_path: str, variant: Variant, runs: list[tuple[str, int]], episodes: int, out: str, min_left: int
+) -> sweep.Task:
+    """The sweep's task for one population; with min_left, one that can hand members on to an idle worker."""
+    subset = None
+    if min_left > 0:
+        subset = partial(_members_task, config_path, variant, runs, episodes, out, min_left)
+    return sweep.Task(run_group, (config_path, variant, runs, episodes, out, min_left), group_name(runs), subset=subset)
+
+
+def _members_task(
+    config_path: str,
+    variant: Variant,
+    runs: list[tuple[str, int]],
+    episodes: int,
+    out: str,
+    min_left: int,
+    members: list[int],
+) -> sweep.Task:
+    return group_task(config_path, variant, [runs[k] for k in members], episodes, out, min_left)
 
 
 def _complete(path: Path, episodes: int) -> bool:
@@ -131,6 +170,15 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="runs per process, trained as one population (default auto: the runs spread over --jobs; 1: one run "
         "per process)",
     )
+    p.add_argument(
+        "--rebalance",
+        type=int,
+        default=HANDOFF_MIN_EPISODES,
+        metavar="EPISODES",
+        help="local backend: when a process idles, the population with the most work left hands half its members "
+        "on to it (checkpointed with their replay memories, resumed exactly), those with at least EPISODES left; 0: "
+        "never (default %(default)s)",
+    )
     p.add_argument("--config", default=str(default_config_path()))
     p.add_argument("--plot-only", action="store_true", help="only plot and summarise the runs already in --out")
     return p.parse_args(argv)
@@ -147,6 +195,8 @@ def resolve(args: argparse.Namespace) -> Variant:
     for name, value in (("--seeds", args.seeds), ("--episodes", args.episodes), ("--jobs", args.jobs)):
         if value < 1:
             raise ConfigError(f"{name}: expected a positive integer, got {value}")
+    if args.rebalance < 0:
+        raise ConfigError(f"--rebalance: expected episodes >= 0, got {args.rebalance}")
     for method in args.methods:  # the config each run will build
         variant.config(args.config, run_overrides(method, 0, args.episodes))
     return variant
@@ -222,10 +272,8 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"fig4: {exc}", file=sys.stderr)
         return 2
-    tasks = [
-        sweep.Task(run_group, (args.config, variant, g, args.episodes, str(out)), ", ".join(f"{m}_s{s}" for m, s in g))
-        for g in batches
-    ]
+    rebalance = args.rebalance if args.backend == "local" else 0  # Ray places its own tasks
+    tasks = [group_task(args.config, variant, g, args.episodes, str(out), rebalance) for g in batches]
     try:
         for line in sweep.run(tasks, args.backend, args.jobs, args.address):
             print(line, flush=True)

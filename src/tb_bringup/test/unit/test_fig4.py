@@ -167,6 +167,7 @@ def test_variant_list_names_every_variant(capsys):
         ([], "  bad: {train: {run: {seed: 3}}}\n", r"variant 'bad': train.run.seed is set by the runner"),
         (["--noise", "loud"], "", r"--noise 'loud': expected one of"),
         (["--population", "0"], "", r"--population: expected a positive integer or 'auto', got '0'"),
+        (["--rebalance", "-1"], "", r"--rebalance: expected episodes >= 0, got -1"),
         (
             ["--episodes", "100000000", "--variant", "bad"],
             "  bad: {noise: none, train: {learner: {replay_capacity: 1000000000}}}\n",

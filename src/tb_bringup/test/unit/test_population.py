@@ -131,6 +131,46 @@ def test_a_resumed_population_equals_an_uninterrupted_one(make_trainer, tmp_path
         assert same_networks(tmp_path / "split" / f"s{s}", tmp_path / "straight" / f"s{s}")
 
 
+class AskOnce:
+    """A handoff asked at the population's first look; what it handed, answer by answer."""
+
+    def __init__(self) -> None:
+        self.pending, self.answers = True, []
+
+    def asked(self) -> bool:
+        asked, self.pending = self.pending, False
+        return asked
+
+    def handed(self, members: list[int]) -> None:
+        self.answers.append(members)
+
+
+def test_members_handed_on_go_on_elsewhere_as_if_uninterrupted(make_trainer, tmp_path):
+    run = {"save_replay": False}  # the handoff's checkpoint holds the replay memory whatever the config says
+    handoff = AskOnce()
+    seeds = (1, 2, 3)
+    files = [RunFiles(make_trainer(run={"seed": s, **run}), tmp_path / "p" / f"s{s}") for s in seeds]
+    train_population(files, handoff=handoff, min_left=1)
+    assert handoff.answers == [[0]]  # half of 3 live members, the first of those with the most left
+    handed = tmp_path / "p" / "s1"
+    state = load_checkpoint(handed / "checkpoint.pt")
+    assert 0 < len(state["metrics"]) < 6 and len(state["replay"]["obs"]) > 0  # stopped at an episode end
+    assert len((tmp_path / "p" / "s2" / "metrics.csv").read_text().splitlines()) == 7
+    train_population([RunFiles(make_trainer(run={"seed": 1, **run}), handed, resume=True)])  # another process's part
+    for s in seeds:
+        train(make_trainer(run={"seed": s, **run}), tmp_path / "alone" / f"s{s}")
+        assert same_files(tmp_path / "p" / f"s{s}", tmp_path / "alone" / f"s{s}")
+        assert same_networks(tmp_path / "p" / f"s{s}", tmp_path / "alone" / f"s{s}")
+
+
+def test_members_with_too_little_left_are_not_handed_on(make_trainer, tmp_path):
+    handoff = AskOnce()
+    files = [RunFiles(make_trainer(run={"seed": s}), tmp_path / f"s{s}") for s in (1, 2)]
+    train_population(files, handoff=handoff, min_left=7)  # 6 episodes each
+    assert handoff.answers == [[]]
+    assert all(len(f.trainer.metrics) == 6 for f in files)
+
+
 def test_a_stop_request_checkpoints_every_member(make_trainer, tmp_path):
     files = [RunFiles(make_trainer(run={"seed": s}), tmp_path / f"s{s}") for s in (1, 2)]
 

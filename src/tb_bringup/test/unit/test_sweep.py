@@ -11,10 +11,12 @@ import time
 from pathlib import Path
 
 import pytest
+import torch
 
 from tb_bringup import fig4, fig6, sweep
 from tb_bringup.fig4_variants import load_variants
 from tb_common.config import ConfigError
+from tb_dql_agent.checkpoint import load_checkpoint
 
 # The replay memory in the checkpoints: a resumed run then continues exactly as an uninterrupted one
 TRAIN = (
@@ -104,6 +106,27 @@ def test_a_ray_sweep_survives_a_killed_worker_with_every_runs_metrics_once(tmp_p
     subprocess.run(argv, env=one_thread, check=True)
     straight = (tmp_path / "straight" / "static_s0" / "metrics.csv").read_text()
     assert (victim / "metrics.csv").read_text() == straight
+
+
+def test_an_idle_worker_takes_on_half_of_a_busy_population_and_the_runs_end_as_if_uninterrupted(tmp_path):
+    config = tmp_path / "train.yaml"  # no replay memory in the checkpoints: the handoff puts it in its own
+    config.write_text(TRAIN.replace("save_replay: true", "save_replay: false"))
+    variant = load_variants(None, str(config)).get("noise_free")
+    runs, n = [("static", 0), ("dynamic", 0)], 20
+    out, straight = tmp_path / "sweep", tmp_path / "straight"
+    # the first task ends at once: the second worker idles with nothing left to start
+    tasks = [sweep.Task(str, ("quick",), "quick"), fig4.group_task(str(config), variant, runs, n, str(out), 1)]
+    lines = list(sweep.run(tasks, "local", jobs=2))
+    assert lines[0] == "quick" and len(lines) == 3, lines
+    assert any(line.endswith("; handed on static seed 0") for line in lines), lines
+    assert any(line.startswith("static seed 0: ") for line in lines), lines  # its own task took it on
+    list(sweep.run([fig4.group_task(str(config), variant, runs, n, str(straight), 0)], "local", jobs=1))
+    for method, seed in runs:
+        a, b = out / f"{method}_s{seed}", straight / f"{method}_s{seed}"
+        assert episodes(a / "metrics.csv") == list(range(1, n + 1))
+        assert (a / "metrics.csv").read_text() == (b / "metrics.csv").read_text()
+        qa, qb = (load_checkpoint(p / "checkpoint.pt")["agent"]["q"] for p in (a, b))
+        assert all(torch.equal(qa[k], qb[k]) for k in qb)
 
 
 @pytest.mark.parametrize(

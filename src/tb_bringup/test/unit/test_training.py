@@ -85,6 +85,15 @@ def test_stop_request_drops_only_the_unfinished_episode(make_trainer, tmp_path):
     assert len(saved["metrics"]) == len(metrics) == len(rows(tmp_path / "metrics.csv"))
 
 
+def test_a_run_stopped_before_its_first_episode_checkpoints_its_empty_replay_memory(make_trainer, tmp_path):
+    trainer = make_trainer()  # save_replay, with no transition stored yet: arrays of 0 or 1 rows
+    trainer.stop_requested = True
+    assert train(trainer, tmp_path) == []
+    resumed = make_trainer()
+    resumed.load_state_dict(load_checkpoint(tmp_path / "checkpoint.pt"), "checkpoint.pt", resume=True)
+    assert resumed.replay.state_dict()["meta"] == trainer.replay.state_dict()["meta"] and resumed.episode == 0
+
+
 def test_interrupted_write_keeps_the_previous_checkpoint(make_trainer, tmp_path, monkeypatch):
     trainer = make_trainer(run={"episodes": 3})
     train(trainer, tmp_path)

@@ -6,6 +6,10 @@ the population stacks the K networks' parameters and RMSprop state along a leadi
 tensors to views of its slice, so one `fused.td_update` steps all of them while each member's acting, target sync,
 checkpoints and evaluation see their own network as before. Members step in turn, each to its next update; their
 episodes need not line up.
+
+A population can hand members on (`Handoff`): asked, it stops half its members at their next episode ends and
+checkpoints them with their replay memories, so that another process resumes them exactly where they stopped. A
+sweep asks when one of its workers idles while a population has the most work left (tb_bringup.sweep).
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 
@@ -28,6 +33,9 @@ from tb_dql_agent.trainer import EpisodeSteps, RunFiles, Trainer
 # valid (bool); replay.py
 SLOT_OVERHEAD = 8 + 4 + 4 + 8 + 1
 MEMORY_MARGIN = 0.9  # of MemAvailable: the simulators, networks and Python itself need the rest
+# Episodes a member needs left to be handed on: the checkpoint with its replay memory and a new process's start
+# cost seconds, which a member's last few episodes do not repay
+HANDOFF_MIN_EPISODES = 20
 
 
 def replay_bytes(config: TrainConfig) -> tuple[int, int]:
@@ -144,6 +152,20 @@ class Population:
         return losses.tolist()
 
 
+class Handoff(Protocol):
+    """How a population hears that it should hand members on, and says which it handed (tb_bringup.sweep's
+    FileHandoff)."""
+
+    def asked(self) -> bool:
+        """Whether a handoff was asked since the last look (each ask answered once)."""
+        ...
+
+    def handed(self, members: list[int]) -> None:
+        """These members (indices into the population's runs; none: nothing worth handing) are stopped and
+        checkpointed with their replay memories."""
+        ...
+
+
 class _Member:
     """One run's episodes, stepped to each update in turn."""
 
@@ -151,6 +173,12 @@ class _Member:
         self.files, self.on_episode, self.index = files, on_episode, index
         self.steps: EpisodeSteps | None = None
         self.began = 0.0
+        self.leaving = False  # handed on: stops at its next episode end
+
+    @property
+    def episodes_left(self) -> int:
+        trainer = self.files.trainer
+        return trainer.config.run.episodes - trainer.episode
 
     def next_update(self, loss: float | None) -> ReplayBuffer | None:
         """Play on to the next update (answering the last one with `loss`): the replay memory to sample; None once
@@ -158,7 +186,7 @@ class _Member:
         trainer = self.files.trainer
         while True:
             if self.steps is None:
-                if self.files.finished or trainer.stop_requested or trainer.pause_requested:
+                if self.files.finished or trainer.stop_requested or trainer.pause_requested or self.leaving:
                     return None
                 self.steps, self.began, loss = trainer.episode_steps(), time.monotonic(), None
             try:
@@ -172,29 +200,66 @@ class _Member:
                     self.on_episode(self.index, end.value)
 
 
+def choose_leavers(members: list[_Member], live: list[int], min_left: int) -> list[int]:
+    """Half of the live members, those with the most episodes left and at least min_left of them."""
+    able = sorted((k for k in live if members[k].episodes_left >= min_left), key=lambda k: -members[k].episodes_left)
+    return sorted(able[: len(live) // 2])
+
+
 def train_population(
-    runs: list[RunFiles], on_episode: Callable[[int, EpisodeMetrics], None] | None = None
+    runs: list[RunFiles],
+    on_episode: Callable[[int, EpisodeMetrics], None] | None = None,
+    handoff: Handoff | None = None,
+    min_left: int = HANDOFF_MIN_EPISODES,
 ) -> list[list[EpisodeMetrics]]:
     """Train every run to its config.run.episodes as one population; each run's folder ends as a run alone would
-    leave it. on_episode(member index, metrics) after each member's episode."""
+    leave it, or, for a member handed on (handoff), as a run stopped at an episode end with its replay memory in
+    its checkpoint. on_episode(member index, metrics) after each member's episode."""
     check_memory([r.trainer.config for r in runs])
     for r in runs:
         r.open()
     population = Population([r.trainer for r in runs])
-    members = [_Member(r, on_episode, k) for k, r in enumerate(runs)]
+    ended = looked = 0  # member episodes: a handoff is looked for at each episode end, where members can leave
+
+    def episode_ended(k: int, m: EpisodeMetrics) -> None:
+        nonlocal ended
+        ended += 1
+        if on_episode:
+            on_episode(k, m)
+
+    members = [_Member(r, episode_ended, k) for k, r in enumerate(runs)]
     losses: dict[int, float | None] = dict.fromkeys(range(len(members)))
     live = list(range(len(members)))
+    leaving: list[int] = []
+    closed: set[int] = set()
     try:
         while live:
+            if handoff is not None and not leaving and ended > looked:
+                looked = ended
+                if handoff.asked():
+                    leaving = choose_leavers(members, live, min_left)
+                    for k in leaving:
+                        members[k].leaving = True
+                    if not leaving:
+                        handoff.handed([])
             asked = [(k, members[k].next_update(losses[k])) for k in live]
             requests = [(k, b) for k, b in asked if b is not None]
             live = [k for k, _ in requests]
+            for k, b in asked:
+                if b is None and members[k].leaving and k not in closed:
+                    runs[k].close(with_replay=True)  # resumed elsewhere exactly where it stopped
+                    closed.add(k)
+            if leaving and closed.issuperset(leaving):
+                assert handoff is not None
+                handoff.handed(leaving)
+                leaving = []
             if requests:
                 answered = population.update(live, [b for _, b in requests])
                 losses = dict(zip(live, answered, strict=True))
     finally:
         for r in runs:
             r.close_scalars()
-    for r in runs:
-        r.close()
+    for k, r in enumerate(runs):
+        if k not in closed:
+            r.close()
     return [r.trainer.metrics for r in runs]

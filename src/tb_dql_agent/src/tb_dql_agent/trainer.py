@@ -330,6 +330,7 @@ class RunFiles:
         self.csv, self.greedy_csv = out_dir / "metrics.csv", out_dir / "greedy.csv"
         self.scalars: ScalarLog | None = None
         self.started = 0.0
+        self.steps_at_open = 0  # the trainer's env_steps when it was opened (resumed): what this session adds
 
     def open(self) -> None:
         """Resume (or initialise) the trainer from its files and rewrite them to where it stands."""
@@ -345,6 +346,7 @@ class RunFiles:
         if self.greedy is not None:
             self.greedy.write(self.greedy_csv)
         self.started = time.monotonic()
+        self.steps_at_open = trainer.env_steps
         self.scalars = ScalarLog(self.out_dir, trainer.episode) if trainer.config.run.tensorboard else None
 
     @property
@@ -363,18 +365,20 @@ class RunFiles:
         if every and m.episode % every == 0:
             self.save()
 
-    def save(self) -> None:
-        save_checkpoint(self.trainer.state_dict(self.trainer.config.run.save_replay), self.checkpoint)
+    def save(self, with_replay: bool = False) -> None:
+        """The checkpoint, with the replay memory if run.save_replay or with_replay."""
+        save_checkpoint(self.trainer.state_dict(with_replay or self.trainer.config.run.save_replay), self.checkpoint)
 
     def close_scalars(self) -> None:
         if self.scalars is not None:
             self.scalars.close()
             self.scalars = None
 
-    def close(self) -> None:
-        """The final checkpoint; the wall time adds up over every call (a paused run is resumed by calling again)."""
+    def close(self, with_replay: bool = False) -> None:
+        """The final checkpoint (with_replay: with the replay memory, for a run that another process goes on with);
+        the wall time adds up over every call (a paused run is resumed by calling again)."""
         self.close_scalars()
-        self.save()
+        self.save(with_replay)
         self.trainer.wall_time += time.monotonic() - self.started
 
 
