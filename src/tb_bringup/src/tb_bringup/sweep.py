@@ -19,7 +19,7 @@ import socket
 import tempfile
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, Executor, ProcessPoolExecutor, ThreadPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
@@ -165,7 +165,8 @@ def run(tasks: Sequence[Task], executor: str, jobs: int, address: str | None = N
 def _run_local(pool: Executor, tasks: Sequence[Task], jobs: int, channels: Path) -> Iterator[str]:
     """At most `jobs` tasks at once; when a worker idles with nothing left to start, a handoff asked of the
     population started last that has not declined, its members' task queued first when it answers."""
-    queue, running = deque(tasks), {}  # running: future -> (task, channel)
+    queue = deque(tasks)
+    running: dict[Future[str], tuple[Task, FileHandoff | None]] = {}
     names = itertools.count()
     asking: FileHandoff | None = None
     declined: set[Path] = set()
