@@ -51,7 +51,7 @@ def test_a_ray_sweep_survives_a_killed_worker_with_every_runs_metrics_once(tmp_p
     out = tmp_path / "sweep"
     out.mkdir()
     runs = [("static", 0), ("dynamic", 0), ("scenario", 0)]
-    n = 40
+    n = 100  # a window of 90 episodes to find and kill the worker in, whatever the /proc scan costs
     tasks = [sweep.Task(fig4.run_group, (str(config), variant, [r], n, str(out)), f"{r[0]}_s{r[1]}") for r in runs]
     graph = ["--backend", "graph", "--map-source", "world", "--noise", "gazebo", "--arms", "dql", "--seeds", "1"]
     graph += ["--episodes", "2", "--eval-episodes", "0", "--out", str(out / "fig6"), "--port", "12951"]
