@@ -34,9 +34,10 @@ ROSDEP_KEYS = {
     "tensorboard": "python3-tensorboard-pip",
     "ray": "python3-ray-pip",
     "threadpoolctl": "python3-threadpoolctl",
+    "scipy_openblas64": "python3-scipy-openblas64-pip",
 }
 # Part of a declared package rather than a package of its own.
-PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin"}
+PROVIDED_BY = {"roslib": "rospy", "genpy": "rospy", "catkin_pkg": "catkin", "llvmlite": "python3-numba"}
 # Imported inside one function for a simulation-only choice: the package runs without it otherwise.
 OPTIONAL_AT_RUN_TIME = {("tb_dql_agent", "tb_stage_sim"): "~goal_source: world (the simulated world's free space)"}
 # The C++ headers' directories that name their ROS package.

@@ -17,6 +17,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>  <!-- fused.py: the update's compiled passes -->
   <exec_depend>python3-threadpoolctl</exec_depend>  <!-- fused.py: numpy's BLAS on one thread -->
+  <exec_depend>python3-scipy-openblas64-pip</exec_depend>  <!-- openblas.py: OpenBLAS with named kernels -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>tb_common</exec_depend>
   <exec_depend>tb_slam</exec_depend>  <!-- OccupancyGrid conversion for goals on /map -->

@@ -89,7 +89,8 @@ def alone(run: tuple[str, int], episodes: int, products: str) -> tuple[int, floa
 
 # Where a member step's time goes: (file, function, cumulative?) as cProfile names them. numpy's products are
 # ufunc calls, which cProfile does not time apart, so td_update's own time is its products (with the few numpy
-# calls left between them); torch's are fused.torch_matmul calls, added where td_update makes them. _forward_into
+# calls left between them); torch's and the workspace's OpenBLAS's are fused.torch_matmul and openblas.matmul calls,
+# added where td_update makes them. _forward_into
 # is the target's forward on s' (and the online network's too under double DQN or the loss on all outputs).
 PARTS = {
     "update_us": ("population.py", "update", True),
@@ -101,12 +102,15 @@ PARTS = {
 }
 
 
-def torch_products_of(stats: dict, caller: str) -> float:
-    """Seconds in fused.torch_matmul called from fused.`caller` (0 with numpy's products)."""
+PRODUCT_CALLS = {("fused.py", "torch_matmul"), ("openblas.py", "matmul")}
+
+
+def products_of(stats: dict, caller: str) -> float:
+    """Seconds in the product calls fused.`caller` makes (torch's or openblas.py's; 0 with numpy's products)."""
     return sum(
         timing[3]
         for (path, _, name), row in stats.items()
-        if name == "torch_matmul" and path.endswith("fused.py")
+        if any(name == function and path.endswith(file) for file, function in PRODUCT_CALLS)
         for (caller_path, _, caller_name), timing in row[4].items()
         if caller_name == caller and caller_path.endswith("fused.py")
     )
@@ -128,7 +132,7 @@ def profile(runs: list[tuple[str, int]], episodes: int, products: str, out: Path
             if name == function and path.endswith(file)
         )
         figures[key] = 1e6 * seconds / steps
-    figures["online_products_us"] += 1e6 * torch_products_of(stats, "td_update") / steps
+    figures["online_products_us"] += 1e6 * products_of(stats, "td_update") / steps
     print(f"profile written to {out}")
     print(
         f"members={len(runs)} products={products} profiled_agent_steps_per_s={steps / wall:.0f} "

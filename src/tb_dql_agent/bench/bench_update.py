@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One DQN update (fused.td_update: batch 64, the Fig. 2 network, Huber loss, dropout) of K stacked networks, as a
 single run (K = 1) and a population (K = 5, 8, 15) takes it: milliseconds per update call, the median of repeats;
-the matrix products numpy's or torch's (learner.products)."""
+the matrix products by the library learner.products names."""
 
 from __future__ import annotations
 
@@ -28,9 +28,7 @@ def time_update(members: int, calls: int, repeats: int, products: str) -> float:
         q, target = QNetwork(364, 5), QNetwork(364, 5)
         nets.append((q, target, torch.optim.RMSprop(q.parameters(), lr=2.5e-4, alpha=0.9, eps=1e-6)))
     flat = fused.FlatNetworks(nets)
-    rule = fused.UpdateRule(
-        0.99, True, False, False, alpha=0.9, eps=1e-6, lr=2.5e-4, torch_products=products == "torch"
-    )
+    rule = fused.UpdateRule(0.99, True, False, False, alpha=0.9, eps=1e-6, lr=2.5e-4, products=products)
     rng = np.random.default_rng(0)
     k, b = members, 64
     batch = (

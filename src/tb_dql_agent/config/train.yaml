@@ -25,8 +25,9 @@ learner:
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd
-  products: numpy            # the fused update's matrix products: numpy (OpenBLAS, the documented runs) | torch
-                             # (MKL: faster in populations, other rounding); docs/benchmarks.md
+  products: openblas-haswell # the update's matrix products: openblas-haswell (AVX2, the documented runs) |
+                             # openblas-skylakex (AVX-512 CPUs: ~2x faster, other rounding) | numpy | torch (MKL);
+                             # docs/benchmarks.md
   robotis: false             # true: turtlebot3_dqn's learner (raw inputs, terminal timeouts, per-episode target
                              # sync, lecun_uniform, loss on all outputs); docs/method.md
 exploration:

@@ -33,8 +33,9 @@ from tb_bringup.results import (
     read_metrics,
     summary_table,
 )
-from tb_common.config import ConfigError
-from tb_dql_agent.config import METHODS, default_config_path
+from tb_common.config import ConfigError, merge
+from tb_dql_agent import openblas
+from tb_dql_agent.config import METHODS, PRODUCTS, default_config_path
 from tb_dql_agent.population import HANDOFF_MIN_EPISODES, check_memory
 from tb_stage_sim.config import noise_profiles
 
@@ -180,6 +181,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "never (default %(default)s)",
     )
     p.add_argument("--config", default=str(default_config_path()))
+    p.add_argument(
+        "--products",
+        choices=PRODUCTS,
+        help="learner.products over the config's: whose BLAS runs the update's products (openblas-skylakex: "
+        "AVX-512 CPUs, about twice as fast, other rounding than the documented runs; docs/method.md)",
+    )
     p.add_argument("--plot-only", action="store_true", help="only plot and summarise the runs already in --out")
     return p.parse_args(argv)
 
@@ -192,6 +199,16 @@ def resolve(args: argparse.Namespace) -> Variant:
         if args.noise not in noise_profiles():
             raise ConfigError(f"--noise {args.noise!r}: expected one of {noise_profiles()}")
         variant = Variant(variant.name, variant.description, args.noise, variant.train)
+    # Part of the protocol where it changes the config's: a folder holds runs of one library's rounding.
+    if args.products is not None and args.products != variant.config(args.config).learner.products:
+        products = {"learner": {"products": args.products}}
+        variant = Variant(variant.name, variant.description, variant.noise, merge(variant.train, products))
+    products_used = variant.config(args.config).learner.products
+    if products_used in openblas.CORES:  # the runs' processes would fail on their first update
+        try:
+            openblas.check_cpu(products_used)
+        except openblas.BlasError as exc:
+            raise ConfigError(f"--products: {exc}" if args.products else f"{args.config}: {exc}") from None
     for name, value in (("--seeds", args.seeds), ("--episodes", args.episodes), ("--jobs", args.jobs)):
         if value < 1:
             raise ConfigError(f"{name}: expected a positive integer, got {value}")

@@ -137,6 +137,37 @@ def test_populations_write_what_runs_one_per_process_write(tmp_path):
             assert (tmp_path / "one" / run / name).read_text() == (tmp_path / "alone" / run / name).read_text()
 
 
+def test_products_are_part_of_the_protocol_and_reach_every_run(tmp_path, capsys):
+    """--products sets learner.products of every run; a folder holds one library's rounding, so the same sweep with
+    the config's own products is refused rather than mixed."""
+    variants = write_variants(tmp_path / "v.yaml")
+    (tmp_path / "t.yaml").write_text(SMALL_TRAIN)
+    out = tmp_path / "out"
+    args = ["--variants", str(variants), "--config", str(tmp_path / "t.yaml"), "--seeds", "1", "--episodes", "1"]
+    args += ["--methods", "static", "--out", str(out)]
+    assert fig4_main([*args, "--products", "numpy"]) == 0
+    assert json.loads((out / "protocol.json").read_text())["train"]["learner"] == {"products": "numpy"}
+    checkpoint = load_checkpoint(out / "static_s0" / "checkpoint.pt")
+    assert checkpoint["config"]["learner"]["products"] == "numpy"
+    capsys.readouterr()
+    assert fig4_main(args) == 2
+    err = capsys.readouterr().err
+    assert "holds runs of train {" in err and "'products': 'numpy'" in err and "choose another --out" in err
+
+
+def test_products_the_cpu_cannot_run_are_one_line_and_exit_2_before_any_run(tmp_path, capsys, monkeypatch):
+    from tb_dql_agent import openblas
+
+    monkeypatch.setattr(openblas, "cpu_features", lambda: {"AVX2": True, "FMA3": True})
+    out = tmp_path / "out"
+    assert fig4_main(["--products", "openblas-skylakex", "--out", str(out), "--episodes", "1", "--seeds", "1"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
+    assert "fig4: --products: learner.products: openblas-skylakex needs a CPU with AVX512F" in err
+    assert "this one lacks AVX512F, AVX512CD, AVX512BW, AVX512DQ, AVX512VL" in err
+    assert not out.exists()
+
+
 def test_variant_list_names_every_variant(capsys):
     assert fig4_main(["--variant", "list"]) == 0
     listed = capsys.readouterr().out

@@ -37,6 +37,7 @@ def weights(agent):
         {"robotis": True, "target_update": 4},
         {"loss": "huber", "double_dqn": True},
         {"dropout": 0.0},
+        {"products": "numpy"},
         {"products": "torch"},
         {"products": "torch", "robotis": True, "target_update": 4},
     ],
@@ -87,7 +88,7 @@ def same_networks(a, b):
     return all(torch.equal(qa["q"][k], qb["q"][k]) for k in qb["q"]) and qa["updates"] == qb["updates"]
 
 
-@pytest.mark.parametrize("products", ["numpy", "torch"])
+@pytest.mark.parametrize("products", ["openblas-haswell", "numpy", "torch"])
 def test_a_population_writes_what_its_runs_alone_write_and_reruns_bit_identical(make_trainer, tmp_path, products):
     learner = {"products": products}
     population_run(make_trainer, tmp_path / "a", learner=learner)

@@ -48,7 +48,7 @@ class DQNAgent:
                     config.loss,
                     config.double_dqn,
                     config.robotis,
-                    torch_products=config.products == "torch",
+                    config.products,
                 ),
                 self.dropout_generator,
             )
@@ -57,7 +57,7 @@ class DQNAgent:
         )
 
     def q_values(self, obs: np.ndarray) -> np.ndarray:
-        if self.fused is not None:  # numpy's products: no graph to keep out of (the decorator costs a step's 1 %)
+        if self.fused is not None:  # BLAS products on numpy arrays: no graph to keep out of (the decorator costs 1 %)
             return self.fused.q_values(obs)
         with torch.no_grad():
             self._obs[0] = torch.from_numpy(obs)

@@ -14,7 +14,7 @@ GOAL_RATES = ("cumulative", "episode", "window")
 EPSILON_STEPS = ("multiplicative", "subtractive")
 VIOLATION_COUNTS = ("step", "streak")
 GOAL_SAMPLING = ("ours", "robotis")
-PRODUCTS = ("numpy", "torch")
+PRODUCTS = ("openblas-haswell", "openblas-skylakex", "numpy", "torch")
 
 
 @dataclass(frozen=True)
@@ -61,10 +61,12 @@ class LearnerConfig:
     double_dqn: bool = False
     dueling: bool = False
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd
-    # Whose BLAS runs the fused update's matrix products: numpy's OpenBLAS (the runs in docs/results.md) or torch's
-    # (MKL in the x86-64 wheels), faster on a population's stacked products but rounding otherwise, so that a seed
-    # gives other numbers than the documented runs (docs/benchmarks.md)
-    products: str = field(default="numpy", metadata=constraint(lambda s: s in PRODUCTS, f"one of {PRODUCTS}"))
+    # Whose BLAS runs the fused update's matrix products (openblas.py, docs/benchmarks.md): OpenBLAS's AVX2 kernels, on
+    # any x86-64 CPU (the numbers of the runs in docs/results.md); its AVX-512 kernels, about twice as fast where the
+    # CPU has them, rounding otherwise; numpy's own BLAS, whichever kernels it picks for the machine; or torch's (MKL)
+    products: str = field(
+        default="openblas-haswell", metadata=constraint(lambda s: s in PRODUCTS, f"one of {PRODUCTS}")
+    )
     hidden: int = field(default=64, metadata=constraint(positive, "a positive integer"))
     dropout: float = field(default=0.2, metadata=constraint(lambda x: 0 <= x < 1, "in [0, 1)"))
     # Every departure from turtlebot3_dqn's learner at once (docs/method.md): raw inputs, timeouts terminal, target

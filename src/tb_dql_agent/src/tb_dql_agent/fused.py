@@ -4,15 +4,16 @@ one network or for K networks at once (population training).
 At batch 64 with 64 hidden units every tensor op takes microseconds, so autograd's graph, nn.Module dispatch,
 torch.optim's bookkeeping and even torch's per-op dispatch cost more than the arithmetic. This is the same
 computation on views of the torch tensors: forward, TD target, backward through the three layers and dropout. The
-matrix products are numpy's (OpenBLAS), or torch's on the same memory (`learner.products`); everything between them,
-and RMSprop, is a few compiled passes (numba) that round each operation as numpy's operations one by one would, with
-none of their per-call cost. It reads and writes the very parameters and the optimizer's state (`square_avg`,
-`step`) that the autograd path uses, so checkpoints, resume and the target sync do not know which path ran.
+matrix products are BLAS calls on the same memory (`learner.products`: an OpenBLAS with named kernels, openblas.py,
+numpy's or torch's); everything between them, and RMSprop, is a few compiled passes (numba) that round each
+operation as numpy's operations one by one would, with none of their per-call cost. It reads and writes the very
+parameters and the optimizer's state (`square_avg`, `step`) that the autograd path uses, so checkpoints, resume and
+the target sync do not know which path ran.
 
 The K networks of `td_update` live in flat (K, P) arrays (`FlatNetworks`), every torch parameter and RMSprop
 state tensor a view of its row, so that RMSprop is one pass over all parameters of all networks instead of
 five operations per tensor. One agent is K = 1; a population member's step is the single run's step, since either
-stacked product (numpy's matmul, torch's bmm) runs the same BLAS product for each member.
+stacked product (openblas.matmul, numpy's matmul, torch's bmm) runs the same BLAS product for each member.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import torch
 from numba import njit
 from torch import nn
 
+from tb_dql_agent import openblas
 from tb_dql_agent.dropout import MaskGenerator
 from tb_dql_agent.network import QNetwork
 
@@ -95,7 +97,7 @@ class UpdateRule:
     alpha: float  # RMSprop
     eps: float
     lr: float
-    torch_products: bool = False  # the matrix products by torch's BLAS (bmm) instead of numpy's
+    products: str = "numpy"  # learner.products: whose BLAS runs the matrix products (products())
 
     @classmethod
     def of(
@@ -105,12 +107,10 @@ class UpdateRule:
         loss: str,
         double_dqn: bool,
         all_outputs: bool,
-        torch_products: bool = False,
+        products: str = "numpy",
     ):
         group = optimizer.param_groups[0]
-        return cls(
-            gamma, loss == "huber", double_dqn, all_outputs, group["alpha"], group["eps"], group["lr"], torch_products
-        )
+        return cls(gamma, loss == "huber", double_dqn, all_outputs, group["alpha"], group["eps"], group["lr"], products)
 
 
 Product = Callable[[np.ndarray, np.ndarray, np.ndarray], object]  # (a, b, out): out = a @ b over a leading K axis
@@ -125,7 +125,11 @@ def torch_matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
 
 
 def products(rule: UpdateRule) -> Product:
-    return torch_matmul if rule.torch_products else np.matmul
+    if rule.products == "numpy":
+        return np.matmul
+    if rule.products == "torch":
+        return torch_matmul
+    return openblas.product(rule.products)  # OpenBLAS with named kernels, loaded on first use
 
 
 class Layout:
@@ -236,7 +240,7 @@ def td_update(
     batch: obs (K, B, D), action (K, B), reward, next_obs, done. mask: (K, B, H) dropout masks or None.
     online (K,): bootstrap from the online network (ROBOTIS's first target_update steps). Returns the K losses.
 
-    The products are numpy's (OpenBLAS) calls, or torch's (rule.torch_products); what lies between them (bias,
+    The products are BLAS calls (rule.products: openblas.py's, numpy's or torch's); what lies between them (bias,
     ReLU, dropout, the TD target, the loss's gradient, the ReLUs' gradients, the bias gradients) is a few compiled
     passes that round every operation as numpy's separate operations round it (test_fused compares the two bit for
     bit, with either library's products)."""
@@ -278,8 +282,10 @@ def td_update(
     if rule.huber:
         absolute = np.abs(error)
         losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=member_axes)
-    else:  # each member's squared error as one BLAS dot, as for a run alone
-        losses = np.array([float(e @ e) / n for e in error.reshape(k, -1)])
+    else:  # each member's squared error as one BLAS dot, as for a run alone, by the products' library
+        flat = error.reshape(k, -1)
+        squares = openblas.squared_norms(flat) if rule.products in openblas.CORES else [e @ e for e in flat]
+        losses = np.array([float(v) / n for v in squares])
     dz2 = scratch.array("dz2", second)
     matmul(dq, w3, dz2)
     dz1 = scratch.array("dz1", first)

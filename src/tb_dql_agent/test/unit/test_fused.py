@@ -32,6 +32,7 @@ def _batch(rng, n=64, dim=364):
         {"target_update": 3},
         {"robotis": True, "target_update": 4},
         {"robotis": True, "loss": "huber", "double_dqn": True},
+        {"products": "numpy"},
         {"products": "torch"},
         {"products": "torch", "robotis": True, "target_update": 4},
     ],
@@ -64,7 +65,11 @@ def test_fused_update_equals_autograd(changes):
 
 
 def test_an_unknown_products_library_is_one_error_naming_the_field():
-    with pytest.raises(ConfigError, match=r"field 'learner.products': expected one of \('numpy', 'torch'\), got 'mkl'"):
+    with pytest.raises(
+        ConfigError,
+        match=r"field 'learner.products': expected one of \('openblas-haswell', 'openblas-skylakex', 'numpy', "
+        r"'torch'\), got 'mkl'",
+    ):
         load_config(default_config_path(), {"learner": {"products": "mkl"}})
 
 
@@ -218,14 +223,14 @@ def _networks(members, seed):
 )
 @pytest.mark.parametrize("dropout", [True, False])
 @pytest.mark.parametrize("online", ["none", "some"])
-@pytest.mark.parametrize("torch_products", [False, True])
-def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, online, torch_products):
+@pytest.mark.parametrize("products", ["openblas-haswell", "numpy", "torch"])
+def test_the_compiled_update_rounds_as_numpy_operations(members, rule, dropout, online, products):
     """Bit for bit: weights, RMSprop state, gradients and losses over 5 steps, errors beyond the Huber clip
     included, with every option the rule has, for one network and for a population's stacked rows."""
     rule = fused_module.UpdateRule(
         **{
             **dict(gamma=0.99, huber=True, double_dqn=False, all_outputs=False, alpha=0.9, eps=1e-6, lr=2.5e-4),
-            "torch_products": torch_products,
+            "products": products,
             **rule,
         }
     )
@@ -256,16 +261,18 @@ def _at_offset(a, floats):
 
 
 @pytest.mark.parametrize(("a_shape", "b_shape"), [((3, 64, 364), (3, 364, 64)), ((3, 64, 64), (3, 64, 364))])
-def test_torch_products_do_not_depend_on_where_the_operands_lie(a_shape, b_shape):
-    """A population member's batch and a run alone's lie at other addresses: torch's BLAS (MKL) must give the same
-    bits whatever the operands' alignment, as a run's reproducibility and test_population rely on."""
+@pytest.mark.parametrize("products", ["openblas-haswell", "torch"])
+def test_the_products_do_not_depend_on_where_the_operands_lie(a_shape, b_shape, products):
+    """A population member's batch and a run alone's lie at other addresses: the BLAS must give the same bits
+    whatever the operands' alignment, as a run's reproducibility and test_population rely on."""
+    matmul = fused_module.products(fused_module.UpdateRule(0.99, False, False, False, 0.9, 1e-6, 1e-3, products))
     rng = np.random.default_rng(2)
     a, b = rng.standard_normal(a_shape, dtype=np.float32), rng.standard_normal(b_shape, dtype=np.float32)
     want = np.empty((a_shape[0], a_shape[1], b_shape[2]), np.float32)
-    fused_module.torch_matmul(_at_offset(a, 0), _at_offset(b, 0), want)
+    matmul(_at_offset(a, 0), _at_offset(b, 0), want)
     for offset in (1, 3, 5, 8, 13):
         out = _at_offset(np.zeros_like(want), offset % 4)
-        fused_module.torch_matmul(_at_offset(a, offset), _at_offset(b, 15 - offset), out)
+        matmul(_at_offset(a, offset), _at_offset(b, 15 - offset), out)
         assert np.array_equal(out, want), offset
 
 
