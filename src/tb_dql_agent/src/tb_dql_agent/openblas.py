@@ -82,15 +82,15 @@ def check_cpu(products: str, features: dict[str, bool] | None = None) -> None:
 def load(products: str, features: dict[str, bool] | None = None) -> Loaded:
     """Load the library with the kernels `products` names (once per process) and return what runs."""
     global _loaded
-    check_cpu(products, features)
-    core = CORES[products][0]
-    if _loaded is not None:
-        if _loaded.products != products:
-            raise BlasError(
-                f"learner.products: this process's OpenBLAS runs the {_loaded.core} kernels ({_loaded.products}); "
-                f"{products} needs a process of its own"
-            )
+    if _loaded is not None and _loaded.products == products:  # every update asks: answered before anything else
         return _loaded
+    check_cpu(products, features)
+    if _loaded is not None:
+        raise BlasError(
+            f"learner.products: this process's OpenBLAS runs the {_loaded.core} kernels ({_loaded.products}); "
+            f"{products} needs a process of its own"
+        )
+    core = CORES[products][0]
     # OpenBLAS reads its kernels and thread count from the environment once, as it loads; the caller's own values
     # (meant for numpy's copy) are put back after.
     saved = {k: os.environ.get(k) for k in ("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS")}
@@ -115,6 +115,11 @@ def load(products: str, features: dict[str, bool] | None = None) -> Loaded:
     library.scipy_openblas_set_num_threads64_(1)  # one member's product on one thread: a split one rounds otherwise
     _loaded = Loaded(products, running)
     return _loaded
+
+
+def _require_loaded(caller: str) -> None:
+    if _loaded is None:
+        raise BlasError(f"openblas.{caller}: no OpenBLAS loaded (openblas.load(learner.products) first)")
 
 
 _i32, _i64, _f32 = types.int32, types.int64, types.float32
@@ -160,8 +165,7 @@ def _operand(x: np.ndarray) -> tuple[np.ndarray, int, int]:
 def matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
     """np.matmul(a, b, out=out) for float32 (K, m, k) @ (K, k, n) into (K, m, n) whose matrices lie row by row (a
     view of flat rows, as the gradients' are), by the loaded library (load() first)."""
-    if _loaded is None:
-        raise BlasError("openblas.matmul: no OpenBLAS loaded (openblas.load(learner.products) first)")
+    _require_loaded("matmul")
     if a.dtype != np.float32 or b.dtype != np.float32 or out.dtype != np.float32:
         raise ValueError(f"openblas.matmul: float32 operands expected, got {a.dtype}, {b.dtype}, {out.dtype}")
     count, m, k = a.shape
@@ -172,9 +176,9 @@ def matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
         raise ValueError(f"openblas.matmul: the result's matrices must be row-major, got strides {out.strides}")
     a, ta, lda = _operand(a)
     b, tb, ldb = _operand(b)
-    steps = (a.strides[0], b.strides[0], out.strides[0])
-    _stacked(a.ctypes.data, steps[0], b.ctypes.data, steps[1], out.ctypes.data, steps[2], count, ta, tb, m, n, k,
-             lda, ldb, out.strides[1] // 4)  # fmt: skip
+    a_at, b_at, out_at = a.ctypes.data, b.ctypes.data, out.ctypes.data
+    ldc = out.strides[1] // 4
+    _stacked(a_at, a.strides[0], b_at, b.strides[0], out_at, out.strides[0], count, ta, tb, m, n, k, lda, ldb, ldc)
     return out
 
 
@@ -190,8 +194,7 @@ def _self_dots(x, count, n, step, out):  # pragma: no cover - compiled
 def squared_norms(rows: np.ndarray) -> np.ndarray:
     """Each row's dot product with itself, (K, n) float32 → (K,) float32: numpy's `e @ e` (a BLAS sdot) on the
     loaded library, whose kernels also decide how it rounds."""
-    if _loaded is None:
-        raise BlasError("openblas.squared_norms: no OpenBLAS loaded (openblas.load(learner.products) first)")
+    _require_loaded("squared_norms")
     if rows.ndim != 2 or rows.dtype != np.float32 or rows.strides[1] != 4:
         raise ValueError(f"openblas.squared_norms: float32 (K, n) rows expected, got {rows.dtype} {rows.shape}")
     out = np.empty(rows.shape[0], np.float32)
