@@ -3,14 +3,16 @@
 A mask is torch's bernoulli_(keep) on the activations' shape, which on the CPU draws two 32-bit numbers of the
 generator's mt19937 per element and keeps it where their 53-bit uniform falls below keep (ATen's
 bernoulli_distribution<double>). torch runs that loop at about 9 ns an element (≈ 38 µs a 64 × 64 mask, 6–7 % of
-a population member's step); `MaskGenerator` keeps the same mt19937 state and runs the same draws as one compiled
-pass, so a run's masks, and its numbers, are the ones torch's generator gives (test_dropout compares them with
+a population member's step); `MaskGenerator` keeps the same mt19937 state and runs the same draws as compiled
+passes in 32-bit lanes (regenerating the state, tempering the words, comparing the pairs: each loop one that LLVM
+vectorises), so a run's masks, and its numbers, are the ones torch's generator gives (test_dropout compares them with
 torch's bit for bit). Its state reads and writes as torch.Generator's (`get_state`, `set_state`: the ByteTensor
 of ATen's CPUGeneratorImplState), which is what checkpoints hold.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
@@ -22,7 +24,9 @@ from numba import njit
 # uint64 state[624], the double normal cache) and the float normal cache, 5056 bytes in all.
 _STATE_BYTES = 5056
 _LEFT, _NEXT, _STATE = 8, 16, 24  # byte offsets; `seeded` follows `left`
-_N = 624
+_N, _M = 624, 397
+_UPPER, _LOWER, _MATRIX = np.uint32(0x80000000), np.uint32(0x7FFFFFFF), np.uint32(0x9908B0DF)
+_ONE, _ZERO = np.uint32(1), np.uint32(0)
 
 
 class MaskGenerator:
@@ -30,8 +34,11 @@ class MaskGenerator:
 
     def __init__(self, state: torch.Tensor | None = None):
         self._raw = bytearray(torch.Generator().get_state().numpy().tobytes())
-        self._mt = np.empty(_N, dtype=np.int64)  # the 32-bit words; int64 keeps the kernel's arithmetic in one type
+        # The 32-bit words as uint32, with every constant of the kernels a uint32 too: no operation widens to 64
+        # bits, so a vector register holds 16 words
+        self._mt = np.empty(_N, dtype=np.uint32)
         self._cursor = np.empty(2, dtype=np.int64)  # the engine's left and next
+        self._words = np.empty(0, dtype=np.uint32)  # a mask's draws, reused
         self.set_state(torch.get_rng_state() if state is None else state)
 
     def set_state(self, state: torch.Tensor) -> None:
@@ -45,7 +52,7 @@ class MaskGenerator:
         if not seeded or not 0 < left <= _N or nxt + left - 1 > _N:
             raise ValueError(f"dropout generator state: not a seeded mt19937 (left {left}, next {nxt})")
         self._raw[:] = raw
-        self._mt[:] = np.frombuffer(raw, np.uint64, _N, _STATE)
+        self._mt[:] = np.frombuffer(raw, np.uint64, _N, _STATE).astype(np.uint32)  # each word < 2^32
         self._cursor[:] = (left, nxt)
 
     def get_state(self) -> torch.Tensor:
@@ -59,8 +66,17 @@ class MaskGenerator:
         """out (float32, contiguous) ← the inverted-dropout mask: 1 / keep with probability keep, else 0."""
         if out.dtype != np.float32 or not out.flags.c_contiguous:
             raise ValueError(f"dropout mask: expected a contiguous float32 array, got {out.dtype} {out.strides}")
-        threshold = math.ceil(keep * 2.0**53)  # exact: a power of two times a double, then its ceiling
-        _bernoulli(self._mt, self._cursor, out.reshape(-1), threshold, np.float32(1.0) / np.float32(keep))
+        if self._words.shape[0] != 2 * out.size:
+            self._words = np.empty(2 * out.size, dtype=np.uint32)
+        _bernoulli(self._mt, self._cursor, self._words, out.reshape(-1), *_threshold(keep))
+
+
+@functools.lru_cache(maxsize=8)
+def _threshold(keep: float) -> tuple[np.uint32, np.uint32, np.float32]:
+    """⌈keep · 2^53⌉ as its high and low 32 bits (exact: a power of two times a double, then its ceiling), and the
+    kept units' scale 1 / keep in float32."""
+    threshold = math.ceil(keep * 2.0**53)
+    return np.uint32(threshold >> 32), np.uint32(threshold & 0xFFFFFFFF), np.float32(1.0) / np.float32(keep)
 
 
 def dropout_masks(generators: Sequence[MaskGenerator], out: np.ndarray, keep: float) -> np.ndarray:
@@ -72,31 +88,31 @@ def dropout_masks(generators: Sequence[MaskGenerator], out: np.ndarray, keep: fl
     return out
 
 
-@njit(cache=True)
-def _twist(mt, i, j, k):  # pragma: no cover - compiled
-    """Word i from words i and j (its successor) and k (397 on), mt19937's recurrence."""
-    y = (mt[i] & 0x80000000) | (mt[j] & 0x7FFFFFFF)
-    mt[i] = mt[k] ^ (y >> 1) ^ (0x9908B0DF if mt[j] & 1 else 0)
+@njit(cache=True, inline="always")
+def _twist(word, successor, far):  # pragma: no cover - compiled
+    """The new value of a word from itself, its successor and the word 397 on: mt19937's recurrence."""
+    y = (word & _UPPER) | (successor & _LOWER)
+    return far ^ (y >> _ONE) ^ ((_ZERO - (successor & _ONE)) & _MATRIX)
 
 
 @njit(cache=True)
 def _regenerate(mt):  # pragma: no cover - compiled
-    """The next 624 words of the stream, in place (ATen's MT19937RNGEngine::next_state); the indices wrap by
-    splitting the loop, not by a modulo per word."""
-    m = 397
-    for i in range(_N - m):
-        _twist(mt, i, i + 1, i + m)
-    for i in range(_N - m, _N - 1):
-        _twist(mt, i, i + 1, i + m - _N)
-    _twist(mt, _N - 1, 0, m - 1)
+    """The next 624 words of the stream, in place (ATen's MT19937RNGEngine::next_state). The indices wrap by
+    splitting the loop, not by a modulo per word; in the second part a word reads one 227 back, already new, far
+    enough for the vector lanes."""
+    for i in range(_N - _M):
+        mt[i] = _twist(mt[i], mt[i + 1], mt[i + _M])
+    for i in range(_N - _M, _N - 1):
+        mt[i] = _twist(mt[i], mt[i + 1], mt[i + _M - _N])
+    mt[_N - 1] = _twist(mt[_N - 1], mt[0], mt[_M - 1])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _temper(y):  # pragma: no cover - compiled
-    y ^= y >> 11
-    y ^= (y << 7) & 0x9D2C5680
-    y ^= (y << 15) & 0xEFC60000
-    return y ^ (y >> 18)
+    y ^= y >> np.uint32(11)
+    y ^= (y << np.uint32(7)) & np.uint32(0x9D2C5680)
+    y ^= (y << np.uint32(15)) & np.uint32(0xEFC60000)
+    return y ^ (y >> np.uint32(18))
 
 
 @njit(cache=True)
@@ -111,19 +127,23 @@ def _draw(mt, cursor, words):  # pragma: no cover - compiled
             _regenerate(mt)
             left, nxt = _N + 1, 0
         take = min(left - 1, words.shape[0] - pos)
+        # Slices, indexed from 0: an index that might be negative is wrapped word by word, which keeps the loop
+        # scalar (6x slower)
+        source, target = mt[nxt : nxt + take], words[pos : pos + take]
         for j in range(take):
-            words[pos + j] = _temper(mt[nxt + j])
+            target[j] = _temper(source[j])
         pos, left, nxt = pos + take, left - take, nxt + take
     cursor[0], cursor[1] = left, nxt
 
 
 @njit(cache=True)
-def _bernoulli(mt, cursor, out, threshold, scale):  # pragma: no cover - compiled
+def _bernoulli(mt, cursor, words, out, high, low, scale):  # pragma: no cover - compiled
     """out[i] = scale where the i-th uniform lies below p, else 0. A uniform is two words, the first's low 21 bits
-    above the second's 32, over 2^53 (ATen's random64 and uniform_real): below p exactly when those 53 bits
-    are below threshold = ⌈p · 2^53⌉, an integer comparison."""
-    words = np.empty(2 * out.shape[0], dtype=np.int64)
+    above the second's 32, over 2^53 (ATen's random64 and uniform_real): below p exactly when those 53 bits are
+    below threshold = ⌈p · 2^53⌉ = high · 2^32 + low, compared as two 32-bit halves."""
     _draw(mt, cursor, words)
     for i in range(out.shape[0]):
-        bits = ((words[2 * i] & 0x1FFFFF) << 32) | words[2 * i + 1]
-        out[i] = scale if bits < threshold else np.float32(0.0)
+        first = words[2 * i] & np.uint32(0x1FFFFF)
+        second = words[2 * i + 1]
+        below = (first < high) | ((first == high) & (second < low))
+        out[i] = scale if below else np.float32(0.0)

@@ -18,6 +18,7 @@ stacked product (openblas.matmul, numpy's matmul, torch's bmm) runs the same BLA
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -71,7 +72,7 @@ def views(network: QNetwork) -> list[np.ndarray]:
 
 
 def _t(a: np.ndarray) -> np.ndarray:
-    return np.swapaxes(a, -1, -2)
+    return a.swapaxes(-1, -2)
 
 
 def _bias(b: np.ndarray) -> np.ndarray:
@@ -125,11 +126,16 @@ def torch_matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
 
 
 def products(rule: UpdateRule) -> Product:
-    if rule.products == "numpy":
+    return _products(rule.products)
+
+
+@functools.cache  # asked on every update; a library that fails to load raises, and is asked again next time
+def _products(name: str) -> Product:
+    if name == "numpy":
         return np.matmul
-    if rule.products == "torch":
+    if name == "torch":
         return torch_matmul
-    return openblas.product(rule.products)  # OpenBLAS with named kernels, loaded on first use
+    return openblas.product(name)  # OpenBLAS with named kernels, loaded on first use
 
 
 class Layout:
@@ -194,11 +200,20 @@ class Scratch:
     def __init__(self) -> None:
         self.shape: tuple[int, ...] | None = None
         self._arrays: dict[str, np.ndarray] = {}
+        self._views: dict[str, tuple[np.ndarray, Layout, list[np.ndarray]]] = {}
 
     def ready(self, shape: tuple[int, ...]) -> None:
         if self.shape != shape:
             self.shape = shape
             self.grad = np.empty(shape, dtype=np.float32)
+
+    def views(self, name: str, layout: Layout, flat: np.ndarray) -> list[np.ndarray]:
+        """layout.views(flat), made again only when another array comes (a population passes the same flat
+        arrays on every update)."""
+        held = self._views.get(name)
+        if held is None or held[0] is not flat or held[1] is not layout:
+            held = self._views[name] = (flat, layout, layout.views(flat))
+        return held[2]
 
     def array(self, name: str, shape: tuple[int, ...]) -> np.ndarray:
         """The float32 array `name` of this shape, allocated when the shape changes."""
@@ -248,7 +263,7 @@ def td_update(
     scratch.ready(q.shape)
     obs, action, reward, next_obs, done = batch
     k, rows = obs.shape[0], obs.shape[1]
-    q_layers, target_layers = layout.views(q), layout.views(target)
+    q_layers, target_layers = scratch.views("q", layout, q), scratch.views("target", layout, target)
     w1, b1, w2, b2, w3, b3 = q_layers
     matmul = products(rule)
     next_values = _forward_into(target_layers, next_obs, scratch, "t", matmul)
@@ -289,7 +304,7 @@ def td_update(
     dz2 = scratch.array("dz2", second)
     matmul(dq, w3, dz2)
     dz1 = scratch.array("dz1", first)
-    gw1, gb1, gw2, gb2, gw3, gb3 = layout.views(scratch.grad)
+    gw1, gb1, gw2, gb2, gw3, gb3 = scratch.views("grad", layout, scratch.grad)
     _relu_grad(dz2, z2, _NO_MASK if mask is None else mask, mask is not None)
     matmul(dz2, w2, dz1)
     # A contiguous dz1ᵀ: BLAS takes the 64 × 364 product of a transposed operand at two thirds of the speed
@@ -480,6 +495,9 @@ class FusedUpdate:
         """Update through row `row` of `networks` (which holds this agent's tensors)."""
         self.networks, self.row = networks, row
         self.q_layers = views(self.q)
+        one = slice(row, row + 1)
+        # The same view objects on every update, so the scratch keeps their parameter views (Scratch.views)
+        self._rows = (networks.q[one], networks.target[one], networks.square[one], networks.steps[one])
 
     def q_values(self, obs: np.ndarray) -> np.ndarray:
         return forward(self.q_layers, obs)
@@ -507,18 +525,17 @@ class FusedUpdate:
         bootstrap_online: bool = False,
     ) -> float:
         mask = self.mask(obs.shape[0])
-        one = slice(self.row, self.row + 1)
-        nets = self.networks
+        q, target, square, steps = self._rows
         losses = td_update(
             self.rule,
-            nets.layout,
-            nets.q[one],
-            nets.target[one],
-            nets.square[one],
+            self.networks.layout,
+            q,
+            target,
+            square,
             (obs[None], action[None], reward[None], next_obs[None], done[None]),
             None if mask is None else mask[None],
             np.array([bootstrap_online]),
             self._scratch,
         )
-        nets.steps[one] += 1
+        steps += 1
         return float(losses[0])

@@ -131,8 +131,30 @@ _sgemm = types.ExternalFunction(
 
 
 @njit(cache=True)
-def _stacked(a, a_step, b, b_step, c, c_step, count, ta, tb, m, n, k, lda, ldb, ldc):  # pragma: no cover - compiled
-    for i in range(count):
+def _layout(x):  # pragma: no cover - compiled
+    """How sgemm reads the (K, rows, columns) operand x's matrices as they lie: (transpose flag, leading
+    dimension), or (-1, 0) when neither way."""
+    s1, s2 = x.strides[1], x.strides[2]
+    if s2 == 4 and s1 % 4 == 0 and s1 >= 4 * x.shape[2]:
+        return _NO_TRANS, s1 // 4
+    if s1 == 4 and s2 % 4 == 0 and s2 >= 4 * x.shape[1]:
+        return _TRANS, s2 // 4
+    return -1, 0
+
+
+# The operands' layouts and addresses are read here rather than in Python, where each array's `.ctypes` costs more
+# than a small product
+@njit(cache=True)
+def _stacked(a, b, c):  # pragma: no cover - compiled
+    """c[i] = a[i] @ b[i], one sgemm call each; False (nothing computed) when sgemm cannot read an operand as it
+    lies."""
+    ta, lda = _layout(a)
+    tb, ldb = _layout(b)
+    if ta < 0 or tb < 0:
+        return False
+    m, k, n = a.shape[1], a.shape[2], b.shape[2]
+    a_at, b_at, c_at, ldc = a.ctypes.data, b.ctypes.data, c.ctypes.data, c.strides[1] // 4
+    for i in range(a.shape[0]):
         _sgemm(
             _ROW_MAJOR,
             ta,
@@ -141,25 +163,15 @@ def _stacked(a, a_step, b, b_step, c, c_step, count, ta, tb, m, n, k, lda, ldb, 
             n,
             k,
             np.float32(1.0),
-            a + i * a_step,
+            a_at + i * a.strides[0],
             lda,
-            b + i * b_step,
+            b_at + i * b.strides[0],
             ldb,
             np.float32(0.0),
-            c + i * c_step,
+            c_at + i * c.strides[0],
             ldc,
         )
-
-
-def _operand(x: np.ndarray) -> tuple[np.ndarray, int, int]:
-    """x as sgemm reads a matrix: itself with its transpose flag and leading dimension, or a contiguous copy."""
-    s1, s2 = x.strides[1], x.strides[2]
-    if s2 == 4 and s1 % 4 == 0 and s1 >= 4 * x.shape[2]:
-        return x, _NO_TRANS, s1 // 4
-    if s1 == 4 and s2 % 4 == 0 and s2 >= 4 * x.shape[1]:
-        return x, _TRANS, s2 // 4
-    x = np.ascontiguousarray(x)
-    return x, _NO_TRANS, x.shape[2]
+    return True
 
 
 def matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -174,12 +186,13 @@ def matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
         raise ValueError(f"openblas.matmul: shapes {a.shape} @ {b.shape} into {out.shape}")
     if out.strides[2] != 4 or out.strides[1] % 4 or out.strides[1] < 4 * n:  # each member's result row by row
         raise ValueError(f"openblas.matmul: the result's matrices must be row-major, got strides {out.strides}")
-    a, ta, lda = _operand(a)
-    b, tb, ldb = _operand(b)
-    a_at, b_at, out_at = a.ctypes.data, b.ctypes.data, out.ctypes.data
-    ldc = out.strides[1] // 4
-    _stacked(a_at, a.strides[0], b_at, b.strides[0], out_at, out.strides[0], count, ta, tb, m, n, k, lda, ldb, ldc)
+    if not _stacked(a, b, out):  # an operand's matrices lie neither way: a contiguous copy of it
+        _stacked(_readable(a), _readable(b), out)
     return out
+
+
+def _readable(x: np.ndarray) -> np.ndarray:
+    return x if _layout(x)[0] >= 0 else np.ascontiguousarray(x)
 
 
 _sdot = types.ExternalFunction("scipy_cblas_sdot64_", types.float32(_i64, _i64, _i64, _i64, _i64))
