@@ -89,8 +89,7 @@ def alone(run: tuple[str, int], episodes: int, products: str) -> tuple[int, floa
 
 # Where a member step's time goes: (file, function, cumulative?) as cProfile names them. numpy's products are
 # ufunc calls, which cProfile does not time apart, so td_update's own time is its products (with the few numpy
-# calls left between them); torch's and the workspace's OpenBLAS's are fused.torch_matmul and openblas.matmul calls,
-# added where td_update makes them. _forward_into
+# calls left between them); torch's are fused.torch_matmul calls, added where td_update makes them. _forward_into
 # is the target's forward on s' (and the online network's too under double DQN or the loss on all outputs).
 PARTS = {
     "update_us": ("population.py", "update", True),
@@ -102,11 +101,14 @@ PARTS = {
 }
 
 
-PRODUCT_CALLS = {("fused.py", "torch_matmul"), ("openblas.py", "matmul")}
+PRODUCT_CALLS = {("fused.py", "torch_matmul")}
+# The workspace's OpenBLAS runs the whole update, products and passes, as one compiled call per update
+# (fused._td_update_compiled), which cProfile cannot look into: only its total is printed
+COMPILED = ("openblas-haswell", "openblas-skylakex")
 
 
 def products_of(stats: dict, caller: str) -> float:
-    """Seconds in the product calls fused.`caller` makes (torch's or openblas.py's; 0 with numpy's products)."""
+    """Seconds in the product calls fused.`caller` makes (torch's; 0 with numpy's products)."""
     return sum(
         timing[3]
         for (path, _, name), row in stats.items()
@@ -133,6 +135,18 @@ def profile(runs: list[tuple[str, int]], episodes: int, products: str, out: Path
         )
         figures[key] = 1e6 * seconds / steps
     figures["online_products_us"] += 1e6 * products_of(stats, "td_update") / steps
+    if products in COMPILED:  # one compiled call: its time is the whole update's but sampling and masks
+        figures["compiled_update_us"] = (
+            1e6
+            * sum(
+                row[3]
+                for (path, _, name), row in stats.items()
+                if name == "_td_update_compiled" and path.endswith("fused.py")
+            )
+            / steps
+        )
+        for key in ("online_products_us", "target_forward_us"):
+            del figures[key]
     print(f"profile written to {out}")
     print(
         f"members={len(runs)} products={products} profiled_agent_steps_per_s={steps / wall:.0f} "

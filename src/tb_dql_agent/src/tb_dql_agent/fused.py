@@ -14,6 +14,11 @@ The K networks of `td_update` live in flat (K, P) arrays (`FlatNetworks`), every
 state tensor a view of its row, so that RMSprop is one pass over all parameters of all networks instead of
 five operations per tensor. One agent is K = 1; a population member's step is the single run's step, since either
 stacked product (openblas.matmul, numpy's matmul, torch's bmm) runs the same BLAS product for each member.
+
+With the workspace's OpenBLAS (openblas.py) the whole update is one compiled call: each member's products, as the
+sgemm calls openblas.matmul would make, the passes between them and its RMSprop step, one member after the other
+(`_member_steps`). numpy's and torch's products are Python calls, so with them the update is the same operations
+called one by one from Python over all K members at once.
 """
 
 from __future__ import annotations
@@ -261,6 +266,8 @@ def td_update(
     bit, with either library's products)."""
     scratch = scratch or Scratch()
     scratch.ready(q.shape)
+    if rule.products in openblas.CORES:
+        return _td_update_compiled(rule, layout, q, target, square, batch, mask, online, scratch)
     obs, action, reward, next_obs, done = batch
     k, rows = obs.shape[0], obs.shape[1]
     q_layers, target_layers = scratch.views("q", layout, q), scratch.views("target", layout, target)
@@ -293,14 +300,10 @@ def td_update(
         q_values, _dense(b3), action, wanted_q, wanted, rule.all_outputs, rule.huber, np.float32(n), scale, errors, dq
     )
     error = errors if rule.all_outputs else errors[..., 0]
-    member_axes = tuple(range(1, error.ndim))
     if rule.huber:
-        absolute = np.abs(error)
-        losses = np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=member_axes)
-    else:  # each member's squared error as one BLAS dot, as for a run alone, by the products' library
-        flat = error.reshape(k, -1)
-        squares = openblas.squared_norms(flat) if rule.products in openblas.CORES else [e @ e for e in flat]
-        losses = np.array([float(v) / n for v in squares])
+        losses = _huber_losses(error)
+    else:  # each member's squared error as one BLAS dot, as for a run alone
+        losses = np.array([float(e @ e) / n for e in error.reshape(k, -1)])
     dz2 = scratch.array("dz2", second)
     matmul(dq, w3, dz2)
     dz1 = scratch.array("dz1", first)
@@ -318,6 +321,187 @@ def td_update(
     matmul(_t(dq), h2, gw3)
     _rmsprop(rule, q, square, scratch.grad)
     return losses
+
+
+def _huber_losses(error: np.ndarray) -> np.ndarray:
+    """Each member's mean SmoothL1Loss(beta=1) over its errors (K, ...), as numpy's operations give it."""
+    absolute = np.abs(error)
+    return np.where(absolute < 1.0, 0.5 * error * error, absolute - 0.5).mean(axis=tuple(range(1, error.ndim)))
+
+
+def _td_update_compiled(
+    rule: UpdateRule,
+    layout: Layout,
+    q: np.ndarray,
+    target: np.ndarray,
+    square: np.ndarray,
+    batch: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    mask: np.ndarray | None,
+    online: np.ndarray,
+    scratch: Scratch,
+) -> np.ndarray:
+    """td_update on the workspace's OpenBLAS: the members one after the other in one compiled call, each member's
+    whole step (its products, as the same sgemm calls, the passes between them, its RMSprop step) done before the
+    next one's starts, so that its parameters, batch and activations are still in the core's cache from one
+    operation to the next, and nothing is left to Python but this call. Bit for bit td_update's other path
+    (test_fused)."""
+    openblas.load(rule.products)
+    obs, action, reward, next_obs, done = batch
+    k, rows = obs.shape[0], obs.shape[1]
+    for name, a in (("parameters", q), ("square_avg", square), ("gradients", scratch.grad)):
+        if not a.flags.c_contiguous:  # a row's views would not be the parameters
+            raise ValueError(f"td_update: {name} must be one contiguous (K, P) array, got strides {a.strides}")
+    for name, a in (("obs", obs), ("next_obs", next_obs)):
+        if not a.flags.c_contiguous or a.dtype != np.float32:
+            raise ValueError(f"td_update: {name} must be a contiguous float32 (K, B, D) array")
+    (h1, _), (h2, _), (actions, _) = layout.shapes[0], layout.shapes[2], layout.shapes[4]
+    outputs = actions if rule.all_outputs else 1
+    work = tuple(
+        scratch.array(f"m{i}", (1, rows, width))
+        for i, width in enumerate((h1, h1, h2, h2, actions) * 3 + (actions, h2, h1))
+    )
+    transposed = scratch.array("m_dz1_t", (1, h1, rows))
+    wanted_q = scratch.array("m_wanted_q", (1, rows))
+    errors = scratch.array("error", (k, rows, outputs))
+    masked = mask is not None
+    masks = mask if mask is not None else scratch.array("m_no_mask", (k, 1, 1))
+    losses = np.zeros(k)
+    alpha = np.float32(rule.alpha)
+    n = rows * outputs
+    _member_steps(
+        q,
+        target,
+        square,
+        scratch.grad,
+        obs,
+        action,
+        reward,
+        next_obs,
+        done,
+        masks,
+        masked,
+        online,
+        np.asarray(layout.offsets, dtype=np.int64),
+        np.float32(rule.gamma),
+        rule.double_dqn,
+        rule.all_outputs,
+        rule.huber,
+        n,
+        (alpha, np.float32(1.0) - alpha, np.float32(rule.eps), np.float32(rule.lr)),
+        work,
+        transposed,
+        wanted_q,
+        errors,
+        losses,
+    )
+    if rule.huber:
+        return _huber_losses(errors if rule.all_outputs else errors[..., 0])
+    return losses
+
+
+@njit(cache=True, error_model="numpy")
+def _forward_member(flat, k, offsets, x, z1, h1, z2, h2, values, no_mask):  # pragma: no cover - compiled
+    """forward() of row k of the flat networks on x (1, B, D), into z1 ... values (each (1, B, width))."""
+    at = flat.ctypes.data + k * flat.strides[0]
+    rows, d, first, second, actions = x.shape[1], x.shape[2], z1.shape[2], z2.shape[2], values.shape[2]
+    o = offsets
+    gemm, nt, t = openblas.gemm, openblas.NO_TRANS, openblas.TRANS
+    gemm(nt, t, rows, first, d, x.ctypes.data, d, at + 4 * o[0], d, z1.ctypes.data, first)
+    _bias_relu(z1, flat[k : k + 1, o[1] : o[2]], h1, no_mask, False)
+    gemm(nt, t, rows, second, first, h1.ctypes.data, first, at + 4 * o[2], first, z2.ctypes.data, second)
+    _bias_relu(z2, flat[k : k + 1, o[3] : o[4]], h2, no_mask, False)
+    gemm(nt, t, rows, actions, second, h2.ctypes.data, second, at + 4 * o[4], second, values.ctypes.data, actions)
+    _add_bias(values, flat[k : k + 1, o[5] : o[6]])
+
+
+@njit(cache=True, error_model="numpy")
+def _member_steps(
+    q,
+    target,
+    square,
+    grad,
+    obs,
+    action,
+    reward,
+    next_obs,
+    done,
+    mask,
+    masked,
+    online,
+    offsets,
+    gamma,
+    double_dqn,
+    all_outputs,
+    huber,
+    n,
+    rmsprop,
+    work,
+    transposed,
+    wanted_q,
+    errors,
+    losses,
+):  # pragma: no cover - compiled
+    """Each member's TD step in turn: the products are the calls openblas.matmul makes for td_update's other path
+    (the same flags and leading dimensions), the passes the same kernels on the member's slices."""
+    tz1, th1, tz2, th2, tq, nz1, nh1, nz2, nh2, nq, z1, h1, z2, h2, qv, dq, dz2, dz1 = work
+    rows, d = obs.shape[1], obs.shape[2]
+    first, second, actions = z1.shape[2], z2.shape[2], qv.shape[2]
+    o = offsets
+    gemm, nt, t = openblas.gemm, openblas.NO_TRANS, openblas.TRANS
+    alpha, one_minus_alpha, eps, lr = rmsprop
+    for k in range(obs.shape[0]):
+        x, x_next, member_mask = obs[k : k + 1], next_obs[k : k + 1], mask[k : k + 1]
+        _forward_member(target, k, o, x_next, tz1, th1, tz2, th2, tq, member_mask)
+        bootstrap = tq
+        if online[k] or double_dqn:
+            _forward_member(q, k, o, x_next, nz1, nh1, nz2, nh2, nq, member_mask)
+            bootstrap = nq
+        _td_target(tq, bootstrap, online[k : k + 1], double_dqn, reward[k : k + 1], done[k : k + 1], gamma, wanted_q)
+        at = q.ctypes.data + k * q.strides[0]
+        gemm(nt, t, rows, first, d, x.ctypes.data, d, at + 4 * o[0], d, z1.ctypes.data, first)
+        _bias_relu(z1, q[k : k + 1, o[1] : o[2]], h1, member_mask, False)
+        gemm(nt, t, rows, second, first, h1.ctypes.data, first, at + 4 * o[2], first, z2.ctypes.data, second)
+        _bias_relu(z2, q[k : k + 1, o[3] : o[4]], h2, member_mask, masked)
+        gemm(nt, t, rows, actions, second, h2.ctypes.data, second, at + 4 * o[4], second, qv.ctypes.data, actions)
+        wanted = qv
+        if all_outputs:  # eval-mode values of obs, into the online forward's arrays (used above, free now)
+            _forward_member(q, k, o, x, nz1, nh1, nz2, nh2, nq, member_mask)
+            wanted = nq
+        error = errors[k : k + 1]
+        outputs = error.shape[2]
+        _td_error(
+            qv,
+            q[k : k + 1, o[5] : o[6]],
+            action[k : k + 1],
+            wanted_q,
+            wanted,
+            all_outputs,
+            huber,
+            np.float32(n),
+            np.float32(2.0 / n),
+            error,
+            dq,
+        )
+        if not huber:
+            losses[k] = np.float64(openblas.self_dot(rows * outputs, error.ctypes.data)) / n
+        g = grad.ctypes.data + k * grad.strides[0]
+        gemm(nt, nt, rows, second, actions, dq.ctypes.data, actions, at + 4 * o[4], second, dz2.ctypes.data, second)
+        _relu_grad(dz2, z2, member_mask, masked)
+        gemm(nt, nt, rows, first, second, dz2.ctypes.data, second, at + 4 * o[2], first, dz1.ctypes.data, first)
+        _first_layer_grad(
+            dz1,
+            z1,
+            transposed,
+            grad[k : k + 1, o[1] : o[2]],
+            grad[k : k + 1, o[3] : o[4]],
+            grad[k : k + 1, o[5] : o[6]],
+            dz2,
+            dq,
+        )
+        gemm(nt, nt, first, d, rows, transposed.ctypes.data, rows, x.ctypes.data, d, g + 4 * o[0], d)
+        gemm(t, nt, second, first, rows, dz2.ctypes.data, second, h1.ctypes.data, first, g + 4 * o[2], first)
+        gemm(t, nt, actions, second, rows, dq.ctypes.data, actions, h2.ctypes.data, second, g + 4 * o[4], second)
+        _rmsprop_kernel(q[k], square[k], grad[k], alpha, one_minus_alpha, eps, lr)
 
 
 def _dense(a: np.ndarray) -> np.ndarray:

@@ -33,7 +33,7 @@ CORES: dict[str, tuple[str, tuple[str, ...]]] = {
     "openblas-skylakex": ("SkylakeX", ("AVX512F", "AVX512CD", "AVX512BW", "AVX512DQ", "AVX512VL")),
 }
 
-_ROW_MAJOR, _NO_TRANS, _TRANS = 101, 111, 112
+_ROW_MAJOR, NO_TRANS, TRANS = 101, 111, 112
 
 
 class BlasError(RuntimeError):
@@ -136,10 +136,17 @@ def _layout(x):  # pragma: no cover - compiled
     dimension), or (-1, 0) when neither way."""
     s1, s2 = x.strides[1], x.strides[2]
     if s2 == 4 and s1 % 4 == 0 and s1 >= 4 * x.shape[2]:
-        return _NO_TRANS, s1 // 4
+        return NO_TRANS, s1 // 4
     if s1 == 4 and s2 % 4 == 0 and s2 >= 4 * x.shape[1]:
-        return _TRANS, s2 // 4
+        return TRANS, s2 // 4
     return -1, 0
+
+
+@njit(cache=True, inline="always")
+def gemm(ta, tb, m, n, k, a, lda, b, ldb, c, ldc):  # pragma: no cover - compiled
+    """c = op(a) @ op(b), matrices row by row at the addresses a, b and c: one single-threaded sgemm call of the
+    loaded library (load() first), for compiled callers."""
+    _sgemm(_ROW_MAJOR, ta, tb, m, n, k, np.float32(1.0), a, lda, b, ldb, np.float32(0.0), c, ldc)
 
 
 # The operands' layouts and addresses are read here rather than in Python, where each array's `.ctypes` costs more
@@ -155,22 +162,7 @@ def _stacked(a, b, c):  # pragma: no cover - compiled
     m, k, n = a.shape[1], a.shape[2], b.shape[2]
     a_at, b_at, c_at, ldc = a.ctypes.data, b.ctypes.data, c.ctypes.data, c.strides[1] // 4
     for i in range(a.shape[0]):
-        _sgemm(
-            _ROW_MAJOR,
-            ta,
-            tb,
-            m,
-            n,
-            k,
-            np.float32(1.0),
-            a_at + i * a.strides[0],
-            lda,
-            b_at + i * b.strides[0],
-            ldb,
-            np.float32(0.0),
-            c_at + i * c.strides[0],
-            ldc,
-        )
+        gemm(ta, tb, m, n, k, a_at + i * a.strides[0], lda, b_at + i * b.strides[0], ldb, c_at + i * c.strides[0], ldc)
     return True
 
 
@@ -198,21 +190,10 @@ def _readable(x: np.ndarray) -> np.ndarray:
 _sdot = types.ExternalFunction("scipy_cblas_sdot64_", types.float32(_i64, _i64, _i64, _i64, _i64))
 
 
-@njit(cache=True)
-def _self_dots(x, count, n, step, out):  # pragma: no cover - compiled
-    for i in range(count):
-        out[i] = _sdot(n, x + i * step, 1, x + i * step, 1)
-
-
-def squared_norms(rows: np.ndarray) -> np.ndarray:
-    """Each row's dot product with itself, (K, n) float32 → (K,) float32: numpy's `e @ e` (a BLAS sdot) on the
-    loaded library, whose kernels also decide how it rounds."""
-    _require_loaded("squared_norms")
-    if rows.ndim != 2 or rows.dtype != np.float32 or rows.strides[1] != 4:
-        raise ValueError(f"openblas.squared_norms: float32 (K, n) rows expected, got {rows.dtype} {rows.shape}")
-    out = np.empty(rows.shape[0], np.float32)
-    _self_dots(rows.ctypes.data, rows.shape[0], rows.shape[1], rows.strides[0], out)
-    return out
+@njit(cache=True, inline="always")
+def self_dot(n, x):  # pragma: no cover - compiled
+    """The dot product of the n float32s at address x with themselves, by the loaded library's sdot."""
+    return _sdot(n, x, 1, x, 1)
 
 
 def product(products: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:

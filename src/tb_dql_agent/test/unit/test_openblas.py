@@ -126,10 +126,6 @@ def test_an_unknown_kernel_set_and_wrong_operands_are_errors_naming_them():
         openblas.matmul(a, a, np.empty((2, 4, 3), np.float32))
     with pytest.raises(ValueError, match=r"the result's matrices must be row-major, got strides \(80, 4, 16\)"):
         openblas.matmul(a, np.zeros((2, 3, 5), np.float32), np.empty((2, 5, 4), np.float32).transpose(0, 2, 1))
-    with pytest.raises(ValueError, match=r"float32 \(K, n\) rows expected, got float64 \(2, 3\)"):
-        openblas.squared_norms(np.zeros((2, 3)))
-    rows = np.random.default_rng(0).standard_normal((3, 320)).astype(np.float32)
-    assert np.allclose(openblas.squared_norms(rows), (rows.astype(np.float64) ** 2).sum(axis=1), rtol=1e-6)
     with pytest.raises(ValueError, match="float32 operands expected, got float64"):
         openblas.matmul(a.astype(np.float64), np.zeros((2, 3, 5), np.float32), np.empty((2, 4, 5), np.float32))
 
