@@ -353,7 +353,9 @@ def _td_update_compiled(
             raise ValueError(f"td_update: {name} must be one contiguous (K, P) array, got strides {a.strides}")
     for name, a in (("obs", obs), ("next_obs", next_obs)):
         if not a.flags.c_contiguous or a.dtype != np.float32:
-            raise ValueError(f"td_update: {name} must be a contiguous float32 (K, B, D) array")
+            raise ValueError(
+                f"td_update: {name} must be a contiguous float32 (K, B, D) array, got {a.dtype} strides {a.strides}"
+            )
     (h1, _), (h2, _), (actions, _) = layout.shapes[0], layout.shapes[2], layout.shapes[4]
     outputs = actions if rule.all_outputs else 1
     work = tuple(

@@ -282,3 +282,25 @@ def test_the_rmsprop_step_refuses_a_strided_array():
     p = np.zeros((4, 10), np.float32)
     with pytest.raises(ValueError, match="parameters must be one contiguous"):
         fused_module._rmsprop(rule, p[:, ::2], np.zeros((4, 5), np.float32), np.ones((4, 5), np.float32))
+
+
+def test_the_compiled_update_refuses_what_its_member_loop_would_misread():
+    """The one compiled call reads the flat rows and the batch at addresses: a strided parameter array (whose step
+    would be lost) or batch (whose rows would be misread) is refused, naming it, and nothing is stepped."""
+    rule = fused_module.UpdateRule(0.99, False, False, False, 0.9, 1e-6, 1e-3, products="openblas-haswell")
+    nets = _networks(2, 0)
+    obs, action, reward, next_obs, done = _batch(np.random.default_rng(0), n=128)
+    batch = tuple(x.reshape(2, 64, *x.shape[1:]) for x in (obs, action, reward, next_obs, done))
+    before = nets.q.copy()
+    strided = np.empty((2, 64, 728), np.float32)[..., ::2]
+    strided[...] = batch[0]
+    with pytest.raises(ValueError, match=r"obs must be a contiguous float32 \(K, B, D\) array"):
+        fused_module.td_update(
+            rule, nets.layout, nets.q, nets.target, nets.square, (strided, *batch[1:]), None, np.zeros(2, bool)
+        )
+    wide = np.zeros((2, 2 * nets.layout.size), np.float32)
+    with pytest.raises(ValueError, match="parameters must be one contiguous"):
+        fused_module.td_update(
+            rule, nets.layout, wide[:, ::2], nets.target, nets.square, batch, None, np.zeros(2, bool)
+        )
+    assert np.array_equal(nets.q, before)
