@@ -342,9 +342,8 @@ def _td_update_compiled(
 ) -> np.ndarray:
     """td_update on the workspace's OpenBLAS: the members one after the other in one compiled call, each member's
     whole step (its products, as the same sgemm calls, the passes between them, its RMSprop step) done before the
-    next one's starts, so that its parameters, batch and activations are still in the core's cache from one
-    operation to the next, and nothing is left to Python but this call. Bit for bit td_update's other path
-    (test_fused)."""
+    next one's starts, in activation arrays of one member's size, which stay in the core's cache; nothing is left
+    to Python but this call. Bit for bit td_update's other path (test_fused)."""
     openblas.load(rule.products)
     obs, action, reward, next_obs, done = batch
     k, rows = obs.shape[0], obs.shape[1]
