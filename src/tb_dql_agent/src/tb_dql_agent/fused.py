@@ -401,18 +401,21 @@ def _td_update_compiled(
 
 
 @njit(cache=True, error_model="numpy")
-def _forward_member(flat, k, offsets, x, z1, h1, z2, h2, values, no_mask):  # pragma: no cover - compiled
-    """forward() of row k of the flat networks on x (1, B, D), into z1 ... values (each (1, B, width))."""
+def _forward_member(flat, k, offsets, x, z1, h1, z2, h2, values, mask, masked, head_bias):  # pragma: no cover
+    """The forward pass of row k of the flat networks on x (1, B, D), into z1 ... values (each (1, B, width)):
+    the dropout mask on the second layer when masked (training), the head's bias added when head_bias (the TD
+    error adds it itself)."""
     at = flat.ctypes.data + k * flat.strides[0]
     rows, d, first, second, actions = x.shape[1], x.shape[2], z1.shape[2], z2.shape[2], values.shape[2]
     o = offsets
     gemm, nt, t = openblas.gemm, openblas.NO_TRANS, openblas.TRANS
     gemm(nt, t, rows, first, d, x.ctypes.data, d, at + 4 * o[0], d, z1.ctypes.data, first)
-    _bias_relu(z1, flat[k : k + 1, o[1] : o[2]], h1, no_mask, False)
+    _bias_relu(z1, flat[k : k + 1, o[1] : o[2]], h1, mask, False)
     gemm(nt, t, rows, second, first, h1.ctypes.data, first, at + 4 * o[2], first, z2.ctypes.data, second)
-    _bias_relu(z2, flat[k : k + 1, o[3] : o[4]], h2, no_mask, False)
+    _bias_relu(z2, flat[k : k + 1, o[3] : o[4]], h2, mask, masked)
     gemm(nt, t, rows, actions, second, h2.ctypes.data, second, at + 4 * o[4], second, values.ctypes.data, actions)
-    _add_bias(values, flat[k : k + 1, o[5] : o[6]])
+    if head_bias:
+        _add_bias(values, flat[k : k + 1, o[5] : o[6]])
 
 
 @njit(cache=True, error_model="numpy")
@@ -452,21 +455,16 @@ def _member_steps(
     alpha, one_minus_alpha, eps, lr = rmsprop
     for k in range(obs.shape[0]):
         x, x_next, member_mask = obs[k : k + 1], next_obs[k : k + 1], mask[k : k + 1]
-        _forward_member(target, k, o, x_next, tz1, th1, tz2, th2, tq, member_mask)
+        _forward_member(target, k, o, x_next, tz1, th1, tz2, th2, tq, member_mask, False, True)
         bootstrap = tq
         if online[k] or double_dqn:
-            _forward_member(q, k, o, x_next, nz1, nh1, nz2, nh2, nq, member_mask)
+            _forward_member(q, k, o, x_next, nz1, nh1, nz2, nh2, nq, member_mask, False, True)
             bootstrap = nq
         _td_target(tq, bootstrap, online[k : k + 1], double_dqn, reward[k : k + 1], done[k : k + 1], gamma, wanted_q)
-        at = q.ctypes.data + k * q.strides[0]
-        gemm(nt, t, rows, first, d, x.ctypes.data, d, at + 4 * o[0], d, z1.ctypes.data, first)
-        _bias_relu(z1, q[k : k + 1, o[1] : o[2]], h1, member_mask, False)
-        gemm(nt, t, rows, second, first, h1.ctypes.data, first, at + 4 * o[2], first, z2.ctypes.data, second)
-        _bias_relu(z2, q[k : k + 1, o[3] : o[4]], h2, member_mask, masked)
-        gemm(nt, t, rows, actions, second, h2.ctypes.data, second, at + 4 * o[4], second, qv.ctypes.data, actions)
+        _forward_member(q, k, o, x, z1, h1, z2, h2, qv, member_mask, masked, False)
         wanted = qv
         if all_outputs:  # eval-mode values of obs, into the online forward's arrays (used above, free now)
-            _forward_member(q, k, o, x, nz1, nh1, nz2, nh2, nq, member_mask)
+            _forward_member(q, k, o, x, nz1, nh1, nz2, nh2, nq, member_mask, False, True)
             wanted = nq
         error = errors[k : k + 1]
         outputs = error.shape[2]
@@ -485,7 +483,7 @@ def _member_steps(
         )
         if not huber:
             losses[k] = np.float64(openblas.self_dot(rows * outputs, error.ctypes.data)) / n
-        g = grad.ctypes.data + k * grad.strides[0]
+        at, g = q.ctypes.data + k * q.strides[0], grad.ctypes.data + k * grad.strides[0]
         gemm(nt, nt, rows, second, actions, dq.ctypes.data, actions, at + 4 * o[4], second, dz2.ctypes.data, second)
         _relu_grad(dz2, z2, member_mask, masked)
         gemm(nt, nt, rows, first, second, dz2.ctypes.data, second, at + 4 * o[2], first, dz1.ctypes.data, first)
