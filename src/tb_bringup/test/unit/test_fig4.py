@@ -155,6 +155,7 @@ def test_products_are_part_of_the_protocol_and_reach_every_run(tmp_path, capsys)
     assert "holds runs of train {" in err and "'products': 'numpy'" in err and "choose another --out" in err
 
 
+@pytest.mark.cpu
 def test_products_the_cpu_cannot_run_are_one_line_and_exit_2_before_any_run(tmp_path, capsys, monkeypatch):
     from tb_dql_agent import openblas
 

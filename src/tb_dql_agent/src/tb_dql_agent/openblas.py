@@ -19,7 +19,9 @@ one single-threaded sgemm call, so it does not depend on K or on the other membe
 from __future__ import annotations
 
 import ctypes
+import fnmatch
 import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,14 +51,26 @@ class Loaded:
 _loaded: Loaded | None = None
 
 
+# Features a process reports absent whatever the CPU has (numpy's names, space- or comma-separated, `*` globs:
+# "AVX512*"), so that every CPU check can be tested as it runs on a CPU without them (test_cpu_masked.py).
+MASK_ENV = "TB_CPU_FEATURES_OFF"
+
+
+def masked(features: dict[str, bool], mask: str) -> dict[str, bool]:
+    """`features` with every name `mask` matches set absent."""
+    patterns = [p for p in re.split(r"[\s,]+", mask.strip()) if p]
+    return {name: have and not any(fnmatch.fnmatchcase(name, p) for p in patterns) for name, have in features.items()}
+
+
 def cpu_features() -> dict[str, bool]:
-    """The CPU's features as numpy's own dispatch reads them (numpy's names: AVX2, FMA3, AVX512F, ...)."""
+    """The CPU's features as numpy's own dispatch reads them (numpy's names: AVX2, FMA3, AVX512F, ...), less those
+    TB_CPU_FEATURES_OFF masks."""
     try:
         from numpy._core._multiarray_umath import __cpu_features__  # type: ignore[attr-defined]  # numpy 2
     except ImportError:
         from numpy.core._multiarray_umath import __cpu_features__
 
-    return dict(__cpu_features__)
+    return masked(dict(__cpu_features__), os.environ.get(MASK_ENV, ""))
 
 
 def _library_path() -> Path:

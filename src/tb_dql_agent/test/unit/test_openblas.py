@@ -12,6 +12,8 @@ import pytest
 
 from tb_dql_agent import openblas
 
+pytestmark = pytest.mark.cpu  # CPU-dependent: test_cpu_masked.py runs these again as on a CPU without AVX-512
+
 AVX512 = all(openblas.cpu_features().get(f, False) for f in openblas.CORES["openblas-skylakex"][1])
 
 HELPERS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "tb_bringup", "test", "unit")  # bringup_helpers
@@ -107,14 +109,27 @@ except openblas.BlasError as e:
     )
 
 
+# An AVX-512 CPU short of two of the features, whatever this host has: the check reads only what it is given.
+PARTIAL_AVX512 = {"AVX2": True, "FMA3": True, "AVX512F": True, "AVX512CD": True, "AVX512DQ": True}
+
+
 def test_kernels_the_cpu_lacks_are_refused_naming_what_is_missing():
-    features = {**openblas.cpu_features(), "AVX512BW": False, "AVX512VL": False}
+    features = {**PARTIAL_AVX512, "AVX512BW": False, "AVX512VL": False}
     with pytest.raises(
         openblas.BlasError,
         match=r"openblas-skylakex needs a CPU with .*; this one lacks AVX512BW, "
         r"AVX512VL \(openblas-haswell, numpy or torch run here\)",
     ):
         openblas.load("openblas-skylakex", features)
+    with pytest.raises(openblas.BlasError, match=r"this one lacks AVX512F, AVX512CD, AVX512BW, AVX512DQ, AVX512VL"):
+        openblas.check_cpu("openblas-skylakex", {"AVX2": True, "FMA3": True})  # an AVX2 CPU: all five
+
+
+def test_the_mask_reports_features_absent_and_leaves_the_rest():
+    host = {"AVX2": True, "FMA3": True, "AVX512F": True, "AVX512BW": True, "AVX512VL": False}
+    assert openblas.masked(host, "AVX512*") == {**host, "AVX512F": False, "AVX512BW": False}
+    assert openblas.masked(host, " AVX512F, FMA3 ") == {**host, "AVX512F": False, "FMA3": False}
+    assert openblas.masked(host, "") == host
 
 
 def test_an_unknown_kernel_set_and_wrong_operands_are_errors_naming_them():
