@@ -8,6 +8,7 @@
   <arg name="out" default="$(env PWD)/runs/assist_$(arg method)_s$(arg seed)"/>
   <arg name="reset" default="drive" doc="between episodes: drive (DWA drive-home action) or service (teleport)"/>
   <arg name="assisted_replay" default="executed" doc="what replay stores when the DWA drove: executed, skip or dqn"/>
+  <arg name="home" default="" doc="[x, y] (m, map frame) drive home goes to (empty: [0, 0]); fig6 passes the world's spawn"/>
   <arg name="takeover_distance" default="0.17"/>
   <arg name="takeover_lookahead" default="0.0" doc="s: the takeover also on where the DQN's command leads (0: paper)"/>
   <arg name="resume" default="false" doc="continue from out/checkpoint.pt"/>
@@ -60,6 +61,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="out" value="$(arg out)"/>
     <arg name="reset" value="$(arg reset)"/>
+    <arg name="home" value="$(arg home)"/>
     <arg name="evaluate" value="$(arg evaluate)"/>
     <arg name="resume" value="$(eval str(arg('resume')).lower() == 'true' or str(arg('respawn')).lower() == 'true')"/>
     <arg name="respawn" value="$(arg respawn)"/>

@@ -22,6 +22,8 @@ learner:
   assisted_tolerance_v: 0.05 # m/s: executed, |v - 0.15| within this ...
   assisted_tolerance_w: 0.25 # rad/s: ... and |w - the action's turn rate| within this, else not stored
   takeover_penalty: 0.0      # off the reward of the DQN step after which the DWA took over (0: the paper)
+  takeover_terminal: false   # true: that step is stored as a collision (reward_collision, terminal); the episode
+                             # goes on under the DWA (docs/method.md; false: the paper)
   double_dqn: false
   dueling: false
   fused: true                # the hand-written update (fused.py) where it applies; false: autograd
@@ -56,3 +58,4 @@ run:
   greedy_every: 0         # episodes between greedy evaluation rounds (greedy.csv); 0: none
   greedy_episodes: 20     # episodes per round, epsilon 0, no learning
   tensorboard: true       # TensorBoard scalars beside metrics.csv (tensorboard --logdir OUT)
+  step_budget: 0          # also stop at the episode end where the agent's steps reach this (0: episodes only)

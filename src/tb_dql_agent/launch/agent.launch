@@ -11,6 +11,7 @@
   <arg name="init_from" default="" doc="path of a checkpoint whose networks training starts from (fresh counters)"/>
   <arg name="reset" default="service" doc="between episodes: service (simulator reset), drive (DWA drive-home) or none"/>
   <arg name="assisted_replay" default="executed" doc="DWA-driven steps in replay: executed, skip or dqn"/>
+  <arg name="home" default="" doc="[x, y] (m, map frame) where reset:=drive drives the robot (empty: ~home of params, else [0, 0])"/>
   <arg name="pose_frame" default="" doc="empty: pose from /odom; a frame (map): pose from tf frame -> base_footprint"/>
   <arg name="cmd_vel_topic" default="/cmd_vel" doc="where the agent's command goes (/dql/cmd_vel behind the arbiter)"/>
   <arg name="arbiter_state_topic" default="$(eval '/dwa/state' if arg('cmd_vel_topic') == '/dql/cmd_vel' else '')"/>
@@ -42,6 +43,7 @@
     <param name="evaluate" value="$(arg evaluate)"/>
     <param name="init_from" value="$(arg init_from)"/>
     <param name="reset" value="$(arg reset)"/>
+    <rosparam if="$(eval arg('home') != '')" param="home" subst_value="true">$(arg home)</rosparam>
     <param name="pose_frame" value="$(arg pose_frame)"/>
     <param name="arbiter_state_topic" value="$(arg arbiter_state_topic)"/>
     <param name="robotis_topics" value="$(arg robotis_topics)"/>

@@ -5,6 +5,8 @@ takeover_lookahead: 0.0    # s: also when the DQN's command would bring the clos
 release_margin: 0.05       # m: it hands back once the closest return is beyond takeover_distance + this (0.22 m) ...
 release_scans: 2           # ... for this many scans in a row (one noisy minimum above it is not enough)
 max_assist_steps: 50       # after this many DWA steps (10 s) it hands back on the paper's rule alone (0: never)
+takeover_target: goal      # what the DWA steers for in a takeover: goal (the DQN's, paper) | away (from the closest
+                           # obstacle: out, and the DQN drives again; docs/method.md)
 planner: {min_v: 0.0, max_v: 0.55, max_w: 1.0, acc_v: 2.5, acc_w: 3.2}
 robot: {min_v: 0.0, max_v: 0.22, max_w: 2.84, acc_v: 2.5, acc_w: 3.2, max_wheel: 0.2097, wheel_separation: 0.160}
 # robot.max_wheel: the OpenCR firmware clamps each wheel to 265 x 0.229 rpm (BURGER_DXL_LIMIT_MAX_VELOCITY) on a

@@ -104,7 +104,8 @@ Decision Arbitration::decide(const ArbiterInput& in, Velocity dqn) {
   if (judged < d.closest) d.reason += " (the DQN's command would bring it there)";
   const Pose2D& p = *in.pose;
   const Point ahead{p.x + std::cos(p.yaw), p.y + std::sin(p.yaw)};
-  d.assist = assistCommand(in, goal_ ? *goal_ : ahead, goal_.has_value(), false);
+  // takeover_target away: no goal to steer for, so the planner's way out is away from the closest obstacle
+  d.assist = assistCommand(in, goal_ ? *goal_ : ahead, goal_.has_value() && params_.takeover_to_goal, false);
   d.controller = controllerOf(d.assist->mode);
   d.cmd = d.assist->cmd;
   ++dwa_steps_;

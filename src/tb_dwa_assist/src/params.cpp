@@ -159,6 +159,12 @@ void setParam(ArbiterParams& params, const std::string& key, const ParamValue& v
     params.unknown_cells = *str == "free" ? UnknownPolicy::kFree : UnknownPolicy::kOccupied;
     return;
   }
+  if (key == "takeover_target") {
+    const std::string* str = std::get_if<std::string>(&value);
+    if (!str || (*str != "goal" && *str != "away")) bad(key, "'goal' or 'away'", value);
+    params.takeover_to_goal = *str == "goal";
+    return;
+  }
   if (key == "sync_to_clock") {
     const bool* b = std::get_if<bool>(&value);
     if (!b) bad(key, "true or false", value);
@@ -169,7 +175,7 @@ void setParam(ArbiterParams& params, const std::string& key, const ParamValue& v
 }
 
 std::vector<std::string> paramNames() {
-  std::vector<std::string> names{"unknown_cells", "sync_to_clock"};
+  std::vector<std::string> names{"unknown_cells", "sync_to_clock", "takeover_target"};
   for (const auto& [k, _] : reals()) names.push_back(k);
   for (const auto& [k, _] : integers()) names.push_back(k);
   for (const auto& [k, _] : strings()) names.push_back(k);

@@ -226,6 +226,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("takeover_lookahead", &tb::ArbiterParams::takeover_lookahead)
       .def_property_readonly("release_margin", [](const tb::ArbiterParams& p) { return p.hand_back.margin; })
       .def_property_readonly("release_scans", [](const tb::ArbiterParams& p) { return p.hand_back.scans; })
+      .def_property_readonly("takeover_target",
+                             [](const tb::ArbiterParams& p) { return p.takeover_to_goal ? "goal" : "away"; })
       .def_property_readonly("max_assist_steps", [](const tb::ArbiterParams& p) { return p.hand_back.max_steps; })
       .def_readonly("home_tolerance", &tb::ArbiterParams::home_tolerance)
       .def_readonly("home_timeout", &tb::ArbiterParams::home_timeout)

@@ -90,6 +90,18 @@ TEST(Arbitration, BeforeTheFirstGoalTheDwaSteersAwayAfterwardsForTheGoal) {
   EXPECT_NEAR(after.assist->steered.y, 2.0, 1e-9);  // no map: straight for the goal
 }
 
+TEST(Arbitration, WithTakeoverTargetAwayTheDwaSteersAwayFromTheWallEvenWithAGoal) {
+  ArbiterParams p;
+  setParam(p, "takeover_target", std::string("away"));
+  Arbitration a{p};
+  a.setGoal({0.0, 2.0});
+  const WallScan near = wallAhead(0.17);
+  const Decision taken = a.decide(sensing(near.view()), kForward);
+  ASSERT_TRUE(taken.assist.has_value());
+  EXPECT_LT(taken.assist->steered.x, 0.0);  // away from the wall ahead, not for the goal at (0, 2)
+  EXPECT_LT(taken.assist->steered.y, 1.0);
+}
+
 TEST(Arbitration, ADriveHomeStepCommandsUntilTheOutcomeThenStops) {
   Arbitration a{ArbiterParams{}};
   const WallScan open = wallAhead(3.4);

@@ -43,6 +43,8 @@ TEST(Params, SetsNestedLimitsScalarsStringsAndFlags) {
   setParam(p, "release_margin", 0.08);
   setParam(p, "release_scans", 3);
   setParam(p, "max_assist_steps", 0);
+  EXPECT_TRUE(p.takeover_to_goal);
+  setParam(p, "takeover_target", std::string("away"));
   EXPECT_DOUBLE_EQ(p.dwa.planner.max_v, 0.55);
   EXPECT_DOUBLE_EQ(p.dwa.robot.max_w, 2.0);
   EXPECT_DOUBLE_EQ(p.dwa.c3, 0.5);
@@ -53,6 +55,7 @@ TEST(Params, SetsNestedLimitsScalarsStringsAndFlags) {
   EXPECT_DOUBLE_EQ(p.hand_back.margin, 0.08);
   EXPECT_EQ(p.hand_back.scans, 3);
   EXPECT_EQ(p.hand_back.max_steps, 0);
+  EXPECT_FALSE(p.takeover_to_goal);
 }
 
 TEST(Params, BadKeysTypesAndValuesNameTheKeyExpectedAndGot) {
@@ -68,6 +71,7 @@ TEST(Params, BadKeysTypesAndValuesNameTheKeyExpectedAndGot) {
   EXPECT_NE(errorOf("occupied_threshold", 101).find("[1, 100]"), std::string::npos);
   EXPECT_NE(errorOf("unknown_cells", std::string("maybe")).find("'free' or 'occupied'"), std::string::npos);
   EXPECT_NE(errorOf("sync_to_clock", 1).find("true or false"), std::string::npos);
+  EXPECT_NE(errorOf("takeover_target", std::string("home")).find("'goal' or 'away', got 'home'"), std::string::npos);
   EXPECT_NE(errorOf("release_scans", 0).find("parameter 'release_scans': expected an integer >= 1, got 0"),
             std::string::npos);
   EXPECT_NE(errorOf("release_margin", -0.05).find("'release_margin': expected a number >= 0"), std::string::npos);

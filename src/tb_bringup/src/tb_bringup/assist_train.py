@@ -58,6 +58,8 @@ class AssistRun:
     overrides: dict | None = None  # merged over the training config (the graph's overrides:=)
     dwa_overrides: dict | None = None  # merged over config/dwa.yaml (a variant of the arbiter)
     evaluations: tuple[str, ...] = ("alone", "assisted")  # the greedy evaluations to play (EVALUATIONS)
+    home: tuple[float, float] | None = None  # where drive home goes, map frame (None: the world's spawn)
+    step_budget: int = 0  # training also ends once the agent's steps reach this (the step-matched control arm)
 
 
 def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
@@ -66,6 +68,8 @@ def train_config(run: AssistRun, episodes: int | None = None) -> TrainConfig:
     over.setdefault("run", {}).update({"seed": run.seed, "episodes": episodes or run.episodes, "world": run.world})
     # a run killed midway continues from its checkpoint exactly only with the replay in it (57 MB at 77 episodes)
     over["run"].setdefault("save_replay", True)
+    if run.step_budget:
+        over["run"]["step_budget"] = run.step_budget
     over.setdefault("exploration", {})["method"] = run.method
     return load_config(default_config_path(), over)
 
@@ -94,7 +98,13 @@ def make_env(run: AssistRun, world: World, sim_config: SimConfig, takeover_dista
         poses = TruePose(world)
     else:
         poses = GroundTruthPose(world)
-    return AssistEnv(world, sim_config, params, poses, map_grid, seed=run.seed, home=DriveHome())
+    return AssistEnv(world, sim_config, params, poses, map_grid, seed=run.seed, home=DriveHome(home_of(run, world)))
+
+
+def home_of(run: AssistRun, world: World) -> tuple[float, float]:
+    """Where the run's drive home goes: run.home, or the world's spawn (the map frame is the world's: the static
+    map -> odom and the localization both start at the spawn)."""
+    return run.home if run.home is not None else (float(world.spawn[0]), float(world.spawn[1]))
 
 
 def build(run: AssistRun, episodes: int | None = None, learn: bool = True, takeover: float | None = None) -> Trainer:

@@ -22,10 +22,12 @@ import argparse
 import ctypes
 import json
 import os
+import platform
 import signal
 import subprocess
 import sys
 import time
+from datetime import UTC, datetime
 from pathlib import Path
 
 import yaml
@@ -35,14 +37,22 @@ from tb_bringup.analyze import plot_fig6
 from tb_bringup.assist_env import arbiter_params
 from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_group
 from tb_bringup.blas import reexec_with_one_blas_thread
-from tb_bringup.fig6_summary import ARMS, episodes_done, summarize, write_summary
-from tb_bringup.results import markdown_table
+from tb_bringup.fig6_summary import ARMS, STEP_MATCHED, episodes_done, step_budget, summarize, write_summary
+from tb_bringup.results import markdown_table, read_metrics
 from tb_common.config import ConfigError
 from tb_common.paths import share
 from tb_dql_agent.config import METHODS
 from tb_stage_sim.config import noise_profiles
+from tb_stage_sim.world import WorldError
 
 PAPER = {"DQL + DWA": 28, "DQL alone": 2}  # Fig. 6: cumulative goals after 77 episodes on the robot
+# The arbiter's hand-back (config/dwa.yaml over which these go): ours, and §3.4 read literally ("only activated when
+# the DQL agent is close to an obstacle (≤ 17 cm) … at each step"): the DQN drives again on the first scan beyond it
+HAND_BACK: dict[str, dict] = {
+    "ours": {},
+    "paper": {"release_margin": 0.0, "release_scans": 1, "max_assist_steps": 0},
+}
+STEP_CAP = 100  # a step-matched run's episode cap, × --episodes: its step budget ends it long before
 LOCALIZATION = {"saved": "saved_map", "world": "ground_truth", "truth": "perfect", "slam": "slam_mapping"}
 
 
@@ -58,6 +68,20 @@ def arm_lookahead(arm: str, lookahead: float | None = None) -> float:
     if arm != "dql_dwa":
         return 0.0
     return arbiter_params().takeover_lookahead if lookahead is None else lookahead
+
+
+def machine() -> str:
+    """The CPU's model name and its core count, as /proc/cpuinfo and the OS give them (results depend on neither,
+    their times do)."""
+    model = platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.cpu_count()} × {model}"
 
 
 def code_version() -> str | None:
@@ -151,7 +175,8 @@ def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | No
     common = [
         "tb_bringup",
         "assist.launch",
-        "world:=maze_physical",
+        f"world:={args.world}",
+        f"home:=[{args.home_xy[0]}, {args.home_xy[1]}]",
         f"noise:={args.noise}",
         f"seed:={seed}",
         f"method:={args.method}",
@@ -180,10 +205,16 @@ def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | No
     return f"{ARMS[arm]} seed {seed}: {done} episodes in {time.monotonic() - started:.0f} s, {status}"
 
 
-def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | None) -> AssistRun:
+def inprocess_run(
+    args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | None, step_budget: int = 0
+) -> AssistRun:
+    """One run of the arm; a step-matched one trains until its agent steps reach `step_budget`."""
     return AssistRun(
         seed=seed,
-        episodes=args.episodes,
+        episodes=args.episodes * STEP_CAP if step_budget else args.episodes,
+        step_budget=step_budget,
+        world=args.world,
+        home=args.home_xy,
         takeover_distance=arm_takeover(arm, args.takeover_distance),
         noise=args.noise,
         method=args.method,
@@ -193,6 +224,7 @@ def inprocess_run(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path 
         evaluations=tuple(args.evaluations),
         overrides=yaml.safe_load(args.overrides) or None,
         dwa_overrides={
+            **HAND_BACK[args.hand_back],
             **(yaml.safe_load(args.dwa_overrides) or {}),
             **({"takeover_lookahead": args.takeover_lookahead} if args.takeover_lookahead is not None else {}),
         }
@@ -205,7 +237,7 @@ def run_inprocess(runs: list[tuple[AssistRun, str, Path]]) -> str:
     written yet (a finished run from before it was added gets just that)."""
     lines, train = [], []
     for run, arm, out in runs:
-        if episodes_done(out) >= run.episodes and (out / "run.json").exists():
+        if (out / "run.json").exists() and (run.step_budget or episodes_done(out) >= run.episodes):
             steps, wall = evaluate(run, out)
             lines.append(
                 f"{ARMS[arm]} seed {run.seed}: greedy evaluations only, {wall:.0f} s ({steps} simulator steps)"
@@ -251,6 +283,8 @@ def table(summary: dict) -> str:
                 "drive-home failures → teleport": f"{number(arm['drive_home_failures'])} of "
                 f"{number(arm['drive_home_attempts'])}",
                 "greedy goals (ε 0, no DWA)": number(arm["greedy_goals_mean"], 1),
+                "greedy collision episodes": number(arm["greedy_collision_fraction"]),
+                "DWA share, last fifth": number((arm.get("dwa_share_by_fifth") or [None])[-1]),
                 "greedy behind the DWA: goals, DWA share": f"{number(arm.get('greedy_assisted_goals_mean'), 1)}, "
                 f"{number(arm.get('greedy_assisted_dwa_step_share'))}",
             }
@@ -273,7 +307,23 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="in-process: the greedy evaluations of each final checkpoint, alone: the arbiter off (eval.csv, the "
         "protocol's), assisted: behind the arbiter (eval_assisted.csv); default both. The graph plays alone's",
     )
-    p.add_argument("--arms", nargs="+", default=list(ARMS), choices=list(ARMS))
+    p.add_argument(
+        "--arms",
+        nargs="+",
+        default=["dql_dwa", "dql"],
+        choices=list(ARMS),
+        help="dql_dwa, dql (default both); dql_steps: DQL alone trained for as many agent steps as dql_dwa's run of "
+        "the same seed (in-process; trained after it)",
+    )
+    p.add_argument("--world", default="maze_physical", help="a shipped world's name or a world YAML's path")
+    p.add_argument("--home", help="X,Y (m, map frame): where drive home goes (default: the world's spawn)")
+    p.add_argument(
+        "--hand-back",
+        default="ours",
+        choices=tuple(HAND_BACK),
+        help="ours: config/dwa.yaml's hysteresis (beyond 0.22 m on 2 scans, or after 50 DWA steps); paper: the DWA "
+        "drives only while the closest return is within the takeover distance (in-process)",
+    )
     p.add_argument("--method", default="dynamic", choices=METHODS)
     p.add_argument(
         "--map-source",
@@ -339,12 +389,58 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.error(str(exc))
     if args.backend == "graph" and yaml.safe_load(args.dwa_overrides):
         p.error("--dwa-overrides: only with --backend inprocess (the graph's arbiter reads config/dwa.yaml)")
+    if args.backend == "graph" and args.hand_back != "ours":
+        p.error("--hand-back: only 'ours' with --backend graph (the graph's arbiter reads config/dwa.yaml)")
+    if args.backend == "graph" and STEP_MATCHED in args.arms:
+        p.error(f"--arms {STEP_MATCHED}: only with --backend inprocess")
+    if STEP_MATCHED in args.arms and "dql_dwa" not in args.arms:
+        p.error(f"--arms {STEP_MATCHED}: needs dql_dwa too (its runs set the step budgets)")
     return args
 
 
+def resolve_world(args: argparse.Namespace) -> tuple[str, tuple[float, float]]:
+    """--world and --home checked before any run starts: the world's name or path as given (a WorldError names the
+    file and field), and home (default the spawn), which must leave the robot's disc clear of every obstacle."""
+    from tb_common import burger
+    from tb_stage_sim.world import load_world
+
+    world = load_world(args.world)
+    if args.home is None:
+        return args.world, (float(world.spawn[0]), float(world.spawn[1]))
+    try:
+        x, y = (float(v) for v in args.home.split(","))
+    except ValueError:
+        raise ConfigError(f"--home: expected X,Y in metres, got {args.home!r}") from None
+    if not world.is_free(x, y, burger.RADIUS):
+        raise ConfigError(
+            f"--home: expected a point where the robot's {burger.RADIUS} m disc is clear in {world.source}, got "
+            f"{args.home!r} (clearance {world.clearance(x, y):.3f} m)"
+        )
+    return args.world, (x, y)
+
+
+def finished(out: Path, arm: str, seed: int, episodes: int) -> bool:
+    run = run_dir(out, arm, seed)
+    return step_budget(run) is not None if arm == STEP_MATCHED else episodes_done(run) >= episodes
+
+
+def assisted_steps(out: Path, seed: int) -> int:
+    """The agent steps of DQL + DWA's run of this seed: the step-matched control's budget."""
+    return int(read_metrics(run_dir(out, "dql_dwa", seed) / "metrics.csv")["steps"].sum())
+
+
 def run_all(args: argparse.Namespace, out: Path) -> Path | None:
-    runs = [(arm, s) for s in range(args.seeds) for arm in args.arms]
-    todo = [(arm, s) for arm, s in runs if episodes_done(run_dir(out, arm, s)) < args.episodes]
+    """The arms' runs not finished yet; the step-matched control after the DQL + DWA runs whose steps it matches."""
+    map_yaml = None
+    for phase in ([a for a in args.arms if a != STEP_MATCHED], [a for a in args.arms if a == STEP_MATCHED]):
+        if phase:
+            map_yaml = run_phase(args, out, phase)
+    return map_yaml
+
+
+def run_phase(args: argparse.Namespace, out: Path, arms: list[str]) -> Path | None:
+    runs = [(arm, s) for s in range(args.seeds) for arm in arms]
+    todo = [(arm, s) for arm, s in runs if not finished(out, arm, s, args.episodes)]
     if args.backend == "inprocess" and args.eval_episodes > 0:
         # a finished run without one of the greedy evaluations (a run from before it was added) gets just that
         todo += [
@@ -358,6 +454,11 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
         sweep.claim_folder(out)
     map_yaml = None
     if args.map_source == "saved":
+        if not args.map and args.world != "maze_physical":
+            raise ConfigError(
+                f"--map-source saved: the mapping tour drives maze_physical only; give --map for {args.world!r} "
+                "(a map of it from tb_slam's mapping.launch) or use --map-source world"
+            )
         map_yaml = (
             Path(args.map).resolve()
             if args.map
@@ -373,7 +474,14 @@ def run_all(args: argparse.Namespace, out: Path) -> Path | None:
             for arm, s in todo
         ]
     else:
-        runs_in = [(inprocess_run(args, arm, s, map_yaml), arm, run_dir(out, arm, s)) for arm, s in todo]
+        runs_in = [
+            (
+                inprocess_run(args, arm, s, map_yaml, assisted_steps(out, s) if arm == STEP_MATCHED else 0),
+                arm,
+                run_dir(out, arm, s),
+            )
+            for arm, s in todo
+        ]
         tasks = [
             sweep.Task(run_inprocess, (group,), ", ".join(f"{arm} seed {run.seed}" for run, arm, _ in group))
             for group in sweep.groups(runs_in, args.jobs, args.population)
@@ -393,6 +501,11 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"fig6: {exc}", file=sys.stderr)
         return 2
+    try:
+        args.world, args.home_xy = resolve_world(args)
+    except (ConfigError, WorldError) as exc:
+        print(f"fig6: {exc}", file=sys.stderr)
+        return 2
     if not args.plot_only:
         try:
             map_yaml = run_all(args, out)
@@ -403,7 +516,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"fig6: {exc}", file=sys.stderr)
             return 2
     protocol = {
-        "world": "maze_physical",
+        "world": args.world,
+        "home": list(args.home_xy),
+        "hand_back": args.hand_back,
         "noise": args.noise,
         "episodes": args.episodes,
         "seeds": args.seeds,
@@ -416,8 +531,14 @@ def main(argv: list[str] | None = None) -> int:
         "reset": "drive home (DWA), teleport when it fails",
         "eval_episodes": args.eval_episodes,
         "evaluations": args.evaluations if args.backend == "inprocess" else ["alone"],
-        "dwa_overrides": yaml.safe_load(args.dwa_overrides) or {},
+        "dwa_overrides": {**HAND_BACK[args.hand_back], **(yaml.safe_load(args.dwa_overrides) or {})},
+        "step_matched": "dql_steps: DQL alone until its agent steps reach DQL + DWA's of the same seed"
+        if STEP_MATCHED in args.arms
+        else None,
+        "overrides": yaml.safe_load(args.overrides) or {},
         "code_version": code_version(),
+        "machine": machine(),
+        "date": datetime.now(UTC).strftime("%Y-%m-%d"),
     }
     summary, curves = summarize(out, protocol, args.episodes)
     if not summary["arms"]:

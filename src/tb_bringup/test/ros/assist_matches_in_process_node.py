@@ -36,6 +36,7 @@ class TestAssistMatchesInProcess(unittest.TestCase):
             noise=rospy.get_param("~noise"),
             world=config.run.world,
             method=config.exploration.method,
+            home=tuple(rospy.get_param("/dql_agent/home", (0.0, 0.0))),
         )
         trainer = trainer_for(config, run)
         for _ in range(EPISODES):
@@ -44,6 +45,7 @@ class TestAssistMatchesInProcess(unittest.TestCase):
         # the arbiter drove: takeovers happened, on both paths alike
         self.assertGreater(sum(m.takeovers for m in trainer.metrics), 0)
         self.assertGreater(sum(m.assisted_steps for m in trainer.metrics), 0)
+        self.assertEqual(trainer.env.home.target, run.home)
         # and the drives home went the same way (the agent node's record)
         resets_path = out / "resets.json"  # written after the last episode's metrics
         for _ in range(100):

@@ -1,6 +1,7 @@
 import csv
 import dataclasses
 
+import numpy as np
 import pytest
 import torch
 from bringup_helpers import small_config
@@ -269,6 +270,90 @@ def test_the_dqn_step_the_dwa_took_over_after_pays_the_takeover_penalty(make_tra
     expected = [r - (penalty if k in (2, 7) else 0.0) for k, r in enumerate(scored, start=1)]
     assert stored == pytest.approx(expected)
     assert m.episode_return == pytest.approx(sum(expected))
+
+
+@pytest.mark.parametrize("penalty", [0.0, 30.0])
+def test_with_takeover_terminal_the_step_into_a_takeover_is_stored_as_a_collision_and_the_episode_goes_on(
+    make_trainer, penalty
+):
+    trainer = make_trainer(
+        run={"episodes": 1}, learner={"takeover_terminal": True, "takeover_penalty": penalty}, task={"max_steps": 30}
+    )
+    relabel_as_assisted(trainer, {k: (0.139, -0.8) for k in (3, 4, 8)})
+    scored = record_calls(trainer.task, "step", lambda args, out: (out[1].reward, out[1].collision))
+    stored = record_calls(trainer.replay, "add", lambda args, _: (args[2], args[4]))
+    m = trainer.run_episode()
+    assert m.steps > 8 and m.takeovers == 2
+    collision = trainer.config.task.reward_collision - penalty
+    # steps 2 and 7 (after which the DWA took over) are terminal collisions; every other step is stored as scored
+    expected = [(collision, True) if k in (2, 7) else s for k, s in enumerate(scored, start=1)]
+    assert stored == pytest.approx(expected)
+    assert not any(c for _, c in scored[:8])  # they were no collisions of the episode, which went on after them
+    assert m.episode_return == pytest.approx(sum(r for r, _ in expected))
+
+
+def stored_transitions(replay) -> list[tuple]:
+    """Every valid transition as the replay memory holds it: (obs, action, reward, next_obs, done), slot order."""
+    slots = [k for k in range(replay.filled) if replay.valid[k]]
+    return [
+        (
+            replay.obs[k].tobytes(),
+            int(replay.action[k]),
+            float(replay.reward[k]),
+            replay.obs[replay.next_slot[k]].tobytes(),
+            bool(replay.done[k]),
+        )
+        for k in slots
+    ]
+
+
+@pytest.mark.parametrize("terminal", [False, True])
+@pytest.mark.parametrize("mode", ["proposed", "all"])
+def test_blocked_actions_on_dwa_steps_are_stored_as_collisions_and_the_replay_chain_stays_whole(
+    make_trainer, mode, terminal
+):
+    trainer = make_trainer(
+        run={"episodes": 1},
+        task={"max_steps": 12},
+        learner={"blocked_actions": mode, "takeover_terminal": terminal, "learning_starts": 100_000},
+    )
+    relabel_as_assisted(trainer, {k: (0.139, -0.8) for k in (3, 4, 8)})
+    # the shield sees every action collide on the scan of step 3's start and actions 0 and 1 on step 8's
+    looks = iter([np.ones(5, bool), np.zeros(5, bool), np.array([1, 1, 0, 0, 0], bool)])
+    trainer.shield.collides = lambda ranges: next(looks)
+    chosen = record_calls(trainer.agent, "act", lambda args, action: (args[0].tobytes(), action))
+    added = record_calls(
+        trainer.replay,
+        "add",
+        lambda args, _: (
+            np.asarray(args[0], np.float32).tobytes(),
+            int(args[1]),
+            float(np.float32(args[2])),
+            np.asarray(args[3], np.float32).tobytes(),
+            bool(args[4]),
+        ),
+    )
+    trainer.run_episode()
+    collision = trainer.config.task.reward_collision
+    labels = [a for a in added if a[0] == a[3] and a[2] == collision and a[4]]
+    obs3, proposed3 = chosen[2]
+    obs8, proposed8 = chosen[7]
+    want = {
+        "all": [(obs3, k) for k in range(5)] + [(obs8, 0), (obs8, 1)],
+        "proposed": [(obs3, proposed3)] + ([(obs8, proposed8)] if proposed8 in (0, 1) else []),
+    }[mode]
+    assert [(a[0], a[1]) for a in labels] == want
+    # the memory holds exactly what was added, each transition with its own observations
+    assert sorted(stored_transitions(trainer.replay)) == sorted(added)
+
+
+def test_a_step_budget_ends_training_at_the_episode_where_the_steps_reach_it(make_trainer, tmp_path):
+    whole = train(make_trainer(run={"episodes": 6}), tmp_path / "whole")
+    budget = whole[1].env_steps + 1  # reached during episode 3
+    metrics = train(make_trainer(run={"episodes": 6, "step_budget": budget}), tmp_path / "budget")
+    assert [m.episode for m in metrics] == [1, 2, 3]
+    assert metrics[-1].env_steps >= budget > metrics[-2].env_steps
+    assert rows(tmp_path / "budget" / "metrics.csv") == rows(tmp_path / "whole" / "metrics.csv")[:3]
 
 
 def test_a_negative_takeover_penalty_is_a_clear_error():

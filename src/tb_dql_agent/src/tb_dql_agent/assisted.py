@@ -58,20 +58,26 @@ class Replay(Protocol):
 
 
 class TakeoverPenalty:
-    """learner.takeover_penalty: taken off the reward of the DQN's step after which the DWA took over, an intervention
-    cost, so the DQN learns to stay out of what the arbiter otherwise always rescues it from (docs/method.md). Only the
-    next step says whether the DWA took over, so with a penalty each transition is stored one step late; with 0 (the
-    paper) it is stored at once, as before."""
+    """What a takeover costs the DQN's step after which the DWA took over: `penalty` off its reward
+    (learner.takeover_penalty, an intervention cost), and with `terminal_reward` (learner.takeover_terminal) the step
+    stored as a collision: that reward and no bootstrapping, as SAILR (Wagener et al., ICML 2021) gives the learner an
+    intervention, while the episode goes on under the DWA (docs/method.md). Only the next step says whether the DWA
+    took over, so with either each transition is stored one step late; with neither (the paper) it is stored at once,
+    as before."""
 
-    def __init__(self, penalty: float, replay: Replay):
+    def __init__(self, penalty: float, replay: Replay, terminal_reward: float | None = None):
         if not (math.isfinite(penalty) and penalty >= 0):
             raise ValueError(f"takeover_penalty: expected a finite number >= 0, got {penalty}")
-        self.penalty, self.replay = penalty, replay
+        if terminal_reward is not None and not math.isfinite(terminal_reward):
+            raise ValueError(f"takeover_terminal: the collision reward must be finite, got {terminal_reward}")
+        self.penalty, self.replay, self.terminal_reward = penalty, replay, terminal_reward
+        self.holds = penalty != 0.0 or terminal_reward is not None
         self._held: list | None = None
 
     def store(self, *transition) -> None:
-        """The replay buffer's add(obs, action, reward, next_obs, terminal, continues), held a step if penalizing."""
-        if self.penalty == 0.0:
+        """The replay buffer's add(obs, action, reward, next_obs, terminal, continues), held a step if a takeover
+        costs anything."""
+        if not self.holds:
             self.replay.add(*transition)
             return
         self.flush()
@@ -79,11 +85,21 @@ class TakeoverPenalty:
 
     def taken_over(self) -> float:
         """The step that just ran was the DWA's first: the held transition (the DQN's step into the takeover
-        distance) pays the penalty. Returns what was taken off."""
-        if self._held is None or self.penalty == 0.0:
+        distance) pays for it. Returns what was taken off its reward."""
+        if self._held is None or not self.holds:
             return 0.0
+        before = self._held[2]
+        if self.terminal_reward is not None:
+            self._held[2], self._held[4] = self.terminal_reward, True
         self._held[2] -= self.penalty
-        return self.penalty
+        return before - self._held[2]
+
+    def label(self, obs, action: int, reward: float, continues: bool) -> None:
+        """A transition that did not run (a blocked action's collision, shield.py), terminal, from the observation
+        the step's own transition starts from: stored now, after the held one, so that the chain of shared
+        observations stays in order; the step's transition may continue from it."""
+        self.flush()
+        self.replay.add(obs, action, reward, obs, True, continues)
 
     def flush(self) -> None:
         if self._held is not None:

@@ -10,6 +10,7 @@ from tb_common.paths import share
 
 METHODS = ("static", "scenario", "dynamic")
 ASSISTED_REPLAY = ("executed", "skip", "dqn")
+BLOCKED_ACTIONS = ("none", "proposed", "all")
 GOAL_RATES = ("cumulative", "episode", "window")
 EPSILON_STEPS = ("multiplicative", "subtractive")
 VIOLATION_COUNTS = ("step", "streak")
@@ -58,6 +59,14 @@ class LearnerConfig:
     assisted_tolerance_w: float = field(default=0.25, metadata=constraint(non_negative, ">= 0 (rad/s)"))
     # Taken off the reward of the DQN's step after which the DWA took over (0: the paper, no cost)
     takeover_penalty: float = field(default=0.0, metadata=constraint(non_negative, ">= 0"))
+    # The DQN's step after which the DWA took over is stored as a collision (task.reward_collision, terminal) while
+    # the episode goes on under the DWA: the takeover as a termination with a cost (SAILR; docs/method.md)
+    takeover_terminal: bool = False
+    # On a step the DWA drove: which of the DQN's actions a one-step look at the scan shows would have collided are
+    # stored as collisions (none: the paper; proposed: the DQN's own proposal; all: every such action; shield.py)
+    blocked_actions: str = field(
+        default="none", metadata=constraint(lambda s: s in BLOCKED_ACTIONS, f"one of {BLOCKED_ACTIONS}")
+    )
     double_dqn: bool = False
     dueling: bool = False
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd
@@ -113,6 +122,9 @@ class RunConfig:
     greedy_every: int = field(default=0, metadata=constraint(lambda x: x >= 0, ">= 0 (episodes; 0: never)"))
     greedy_episodes: int = field(default=20, metadata=constraint(positive, "a positive integer"))
     tensorboard: bool = True  # TensorBoard scalars per episode beside metrics.csv
+    # Training also ends at the episode end where the agent's steps reach this many (0: episodes alone decide): a
+    # control arm given another arm's experience (fig6's step-matched DQL alone)
+    step_budget: int = field(default=0, metadata=constraint(lambda x: x >= 0, ">= 0 (steps; 0: none)"))
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from tb_dql_agent.exploration import (
 from tb_dql_agent.fused import one_blas_thread
 from tb_dql_agent.metrics import EpisodeMetrics, StepRecord, append_metrics_row, write_metrics_csv
 from tb_dql_agent.replay import ReplayBuffer
+from tb_dql_agent.shield import OneStepShield
 from tb_dql_agent.task import GoalSampler, NavigationTask
 from tb_dql_agent.tensorboard import ScalarLog
 
@@ -90,7 +91,10 @@ class Trainer:
         self.goal_rate = GoalRate(ex.goal_rate, ex.goal_rate_window)
         self.timeout_terminal = config.learner.robotis  # ROBOTIS stores a timeout as a terminal transition
         self.credit = AssistedCredit.from_config(config.learner)
-        self.takeover_penalty = TakeoverPenalty(config.learner.takeover_penalty, self.replay)
+        terminal = config.task.reward_collision if config.learner.takeover_terminal else None
+        self.takeover_penalty = TakeoverPenalty(config.learner.takeover_penalty, self.replay, terminal)
+        task = config.task
+        self.shield = OneStepShield(env.beam_angles, task.collision_distance, task.range_max)
         self.metrics: list[EpisodeMetrics] = []
         self.total_goals = 0
         self.goals_assigned = 0
@@ -138,6 +142,7 @@ class Trainer:
         eps = self.exploration.epsilon if epsilon is None else epsilon
         ranges, pose = self.env.reset()
         obs = self.task.start_episode(ranges, pose, self.rng).copy()
+        blocked_mode = cfg.learner.blocked_actions
         self.env.set_goal(self.task.current_goal())
         self.violations.reset()
         goals = violations = steps = assisted = takeovers = assisted_goals = held = 0
@@ -156,7 +161,7 @@ class Trainer:
             if step.held:
                 # A person drove or held the robot: no transition, no step; go on from where it is now.
                 held += 1
-                obs = self.task.observe(step.ranges, step.pose).copy()
+                obs, ranges = self.task.observe(step.ranges, step.pose).copy(), step.ranges
                 continues = False
                 if self.stop_requested or self.pause_requested:
                     return None
@@ -184,6 +189,10 @@ class Trainer:
             if self.learn:
                 if taken_over:
                     episode_return -= self.takeover_penalty.taken_over()
+                if step.assisted:  # what the DQN proposed from where the DWA drove: blocked from a collision?
+                    for blocked in self.shield.blocked(blocked_mode, action, ranges):
+                        self.takeover_penalty.label(obs, blocked, cfg.task.reward_collision, continues)
+                        continues = True
                 if credited is None:
                     continues = False  # the skipped step breaks the chain of shared observations
                 else:
@@ -208,7 +217,7 @@ class Trainer:
                         self.agent.last_max_q,
                     )
                 )
-            obs = next_obs
+            obs, ranges = next_obs, step.ranges
             if outcome.done:
                 break
             if self.stop_requested or self.pause_requested:
@@ -351,7 +360,9 @@ class RunFiles:
 
     @property
     def finished(self) -> bool:
-        return self.trainer.episode >= self.trainer.config.run.episodes
+        run = self.trainer.config.run
+        spent = run.step_budget and self.trainer.env_steps >= run.step_budget
+        return self.trainer.episode >= run.episodes or bool(spent)
 
     def record(self, m: EpisodeMetrics, wall_seconds: float) -> None:
         """An episode's row and scalars, then the evaluation round and the checkpoint it is due."""

@@ -19,6 +19,8 @@ struct ArbiterParams {
   HandBack hand_back;               // when it gives control back (ours: release_margin, release_scans, ...)
   double takeover_lookahead = 0.0;  // s: also take over when the DQN's command would bring the closest return
                                     // within the distance this soon (0: the paper's rule on the scan alone)
+  bool takeover_to_goal = true;     // takeover_target: goal (steer for the DQN's goal, the paper's) or away (steer
+                                    // away from the closest obstacle: out of the takeover, so the DQN drives again)
   // Map and global path
   double inflation = 0.14;      // m: A* keeps the robot centre this far from occupied cells
   double lookahead = 0.4;       // m along the A* path

@@ -17,7 +17,7 @@ def write(tmp_path, data, name="w.yaml"):
 
 
 def test_shipped_worlds():
-    assert available_worlds() == ["arena_4x4", "maze_physical"]
+    assert available_worlds() == ["arena_4x4", "house", "maze_physical", "turtlebot3_world"]
     arena = load_world("arena_4x4")
     x0, y0, x1, y1 = arena.bounds
     assert (x1 - x0) * (y1 - y0) == pytest.approx(16.0)
@@ -30,6 +30,45 @@ def test_shipped_worlds():
     assert sum(n.startswith("router_box") for n in names) == 3
 
 
+def reachable(world, start, clearance: float, cell: float = 0.05) -> set[tuple[int, int]]:
+    """The grid cells whose centre a disc of `clearance` reaches from `start` through free cells (4-connected)."""
+    x0, y0, x1, y1 = world.bounds
+    free = {
+        (i, j)
+        for i in range(int((x1 - x0) / cell))
+        for j in range(int((y1 - y0) / cell))
+        if world.is_free(x0 + (i + 0.5) * cell, y0 + (j + 0.5) * cell, clearance)
+    }
+    seed = (int((start[0] - x0) / cell), int((start[1] - y0) / cell))
+    seen, todo = {seed}, [seed]
+    while todo:
+        i, j = todo.pop()
+        for n in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if n in free and n not in seen:
+                seen.add(n)
+                todo.append(n)
+    return seen
+
+
+@pytest.mark.parametrize("name", ["turtlebot3_world", "house"])
+def test_every_goal_of_the_new_worlds_is_reachable_from_the_spawn_by_the_burger(name):
+    world = load_world(name)
+    assert world.is_free(world.spawn[0], world.spawn[1], 0.105)
+    cells = reachable(world, world.spawn, 0.12)  # the body disc and a cell's worth of margin through every door
+    rng = np.random.default_rng(0)
+    x0, y0 = world.bounds[:2]
+    for x, y in (world.sample_free_point(rng) for _ in range(300)):
+        assert (int((x - x0) / 0.05), int((y - y0) / 0.05)) in cells, (name, x, y)
+
+
+def test_turtlebot3_world_has_robotis_pillars_and_spawn():
+    world = load_world("turtlebot3_world")
+    pillars = sorted(((c.x, c.y), c.radius) for c in world.circle_list)
+    grid = sorted(((x, y), 0.15) for x in (-1.1, 0.0, 1.1) for y in (-1.1, 0.0, 1.1))
+    assert pillars == grid
+    assert tuple(world.spawn) == (-2.0, -0.5, 0.0)
+
+
 def test_goal_sampling_is_free_and_seeded(maze):
     rng_a, rng_b = np.random.default_rng(4), np.random.default_rng(4)
     pts = [maze.sample_free_point(rng_a) for _ in range(200)]
@@ -38,7 +77,9 @@ def test_goal_sampling_is_free_and_seeded(maze):
 
 
 def test_unknown_world_lists_available():
-    with pytest.raises(WorldError, match=r"unknown world 'nope'; available worlds: arena_4x4, maze_physical"):
+    with pytest.raises(
+        WorldError, match=r"unknown world 'nope'; available worlds: arena_4x4, house, maze_physical, turtlebot3_world"
+    ):
         load_world("nope")
 
 
