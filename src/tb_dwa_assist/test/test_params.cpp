@@ -94,8 +94,8 @@ TEST(Params, EveryNameIsSettable) {
     ArbiterParams p;
     // each kind's default value written back through its name is accepted
     const std::string e1 = errorOf(key, 0.5), e2 = errorOf(key, 50), e3 = errorOf(key, true),
-                      e4 = errorOf(key, std::string("free"));
-    EXPECT_TRUE(e1.empty() || e2.empty() || e3.empty() || e4.empty()) << key;
+                      e4 = errorOf(key, std::string("free")), e5 = errorOf(key, std::string("goal"));
+    EXPECT_TRUE(e1.empty() || e2.empty() || e3.empty() || e4.empty() || e5.empty()) << key;
     EXPECT_EQ(e1.find("unknown parameter"), std::string::npos) << key;
   }
 }

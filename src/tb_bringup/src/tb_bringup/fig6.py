@@ -39,7 +39,7 @@ from tb_bringup.assist_train import EVALUATIONS, AssistRun, evaluate, run_group
 from tb_bringup.blas import reexec_with_one_blas_thread
 from tb_bringup.fig6_summary import ARMS, STEP_MATCHED, episodes_done, step_budget, summarize, write_summary
 from tb_bringup.results import markdown_table, read_metrics
-from tb_common.config import ConfigError
+from tb_common.config import ConfigError, merge
 from tb_common.paths import share
 from tb_dql_agent.config import METHODS
 from tb_stage_sim.config import noise_profiles
@@ -82,6 +82,15 @@ def machine() -> str:
     except OSError:
         pass
     return f"{os.cpu_count()} × {model}"
+
+
+def arm_overrides(args: argparse.Namespace, arm: str) -> dict:
+    """--overrides, and for the DQL + DWA arm --assisted-overrides merged over them (a learner option that reads the
+    arbiter's takeovers, given to the arm that has them)."""
+    over = yaml.safe_load(args.overrides) or {}
+    if arm == "dql_dwa":
+        over = merge(over, yaml.safe_load(args.assisted_overrides) or {})
+    return over
 
 
 def code_version() -> str | None:
@@ -176,12 +185,12 @@ def run_graph(args: argparse.Namespace, arm: str, seed: int, map_yaml: Path | No
         "tb_bringup",
         "assist.launch",
         f"world:={args.world}",
-        f"home:=[{args.home_xy[0]}, {args.home_xy[1]}]",
+        "home:=[{}, {}]".format(*home_xy(args)),
         f"noise:={args.noise}",
         f"seed:={seed}",
         f"method:={args.method}",
         f"map_source:={args.map_source}",
-        f"overrides:={args.overrides}",
+        f"overrides:={json.dumps(arm_overrides(args, arm))}",
         *([f"map:={map_yaml}"] if map_yaml is not None else []),
     ]
     train = [
@@ -214,7 +223,7 @@ def inprocess_run(
         episodes=args.episodes * STEP_CAP if step_budget else args.episodes,
         step_budget=step_budget,
         world=args.world,
-        home=args.home_xy,
+        home=home_xy(args),
         takeover_distance=arm_takeover(arm, args.takeover_distance),
         noise=args.noise,
         method=args.method,
@@ -222,7 +231,7 @@ def inprocess_run(
         map_yaml=str(map_yaml or ""),
         eval_episodes=args.eval_episodes,
         evaluations=tuple(args.evaluations),
-        overrides=yaml.safe_load(args.overrides) or None,
+        overrides=arm_overrides(args, arm) or None,
         dwa_overrides={
             **HAND_BACK[args.hand_back],
             **(yaml.safe_load(args.dwa_overrides) or {}),
@@ -350,6 +359,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--timeout", type=float, default=4 * 3600.0, help="graph: wall seconds per run")
     p.add_argument("--overrides", default="{}", help="YAML mapping merged over the training config")
     p.add_argument(
+        "--assisted-overrides",
+        default="{}",
+        help="YAML mapping over --overrides for the DQL + DWA arm only, e.g. {learner: {blocked_distance: 0.17}}",
+    )
+    p.add_argument(
         "--takeover-distance",
         type=float,
         help="m: the DQL + DWA arm's takeover distance (default: config/dwa.yaml's, the paper's 0.17)",
@@ -376,7 +390,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.error(f"--takeover-distance: expected a distance in (0, 3.5) m, got {args.takeover_distance}")
     if args.takeover_lookahead is not None and not (0.0 <= args.takeover_lookahead <= 2.0):
         p.error(f"--takeover-lookahead: expected seconds in [0, 2], got {args.takeover_lookahead}")
-    for option in ("overrides", "dwa_overrides"):
+    for option in ("overrides", "assisted_overrides", "dwa_overrides"):
         text = getattr(args, option)
         try:
             if not isinstance(yaml.safe_load(text) or {}, dict):
@@ -396,6 +410,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     if STEP_MATCHED in args.arms and "dql_dwa" not in args.arms:
         p.error(f"--arms {STEP_MATCHED}: needs dql_dwa too (its runs set the step budgets)")
     return args
+
+
+def home_xy(args: argparse.Namespace) -> tuple[float, float]:
+    """Where the runs drive home: resolve_world's answer, worked out once (main does it before any run)."""
+    if getattr(args, "home_xy", None) is None:
+        args.world, args.home_xy = resolve_world(args)
+    return args.home_xy
 
 
 def resolve_world(args: argparse.Namespace) -> tuple[str, tuple[float, float]]:
@@ -517,7 +538,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     protocol = {
         "world": args.world,
-        "home": list(args.home_xy),
+        "home": list(home_xy(args)),
         "hand_back": args.hand_back,
         "noise": args.noise,
         "episodes": args.episodes,
@@ -536,6 +557,7 @@ def main(argv: list[str] | None = None) -> int:
         if STEP_MATCHED in args.arms
         else None,
         "overrides": yaml.safe_load(args.overrides) or {},
+        "assisted_overrides": yaml.safe_load(args.assisted_overrides) or {},
         "code_version": code_version(),
         "machine": machine(),
         "date": datetime.now(UTC).strftime("%Y-%m-%d"),

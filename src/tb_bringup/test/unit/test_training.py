@@ -320,7 +320,7 @@ def test_blocked_actions_on_dwa_steps_are_stored_as_collisions_and_the_replay_ch
     relabel_as_assisted(trainer, {k: (0.139, -0.8) for k in (3, 4, 8)})
     # the shield sees every action collide on the scan of step 3's start and actions 0 and 1 on step 8's
     looks = iter([np.ones(5, bool), np.zeros(5, bool), np.array([1, 1, 0, 0, 0], bool)])
-    trainer.shield.collides = lambda ranges: next(looks)
+    trainer.shield.collides = lambda ranges, distance=None: next(looks)
     chosen = record_calls(trainer.agent, "act", lambda args, action: (args[0].tobytes(), action))
     added = record_calls(
         trainer.replay,
@@ -345,6 +345,30 @@ def test_blocked_actions_on_dwa_steps_are_stored_as_collisions_and_the_replay_ch
     assert [(a[0], a[1]) for a in labels] == want
     # the memory holds exactly what was added, each transition with its own observations
     assert sorted(stored_transitions(trainer.replay)) == sorted(added)
+
+
+def test_with_a_blocked_distance_the_dqns_own_steps_label_the_actions_the_dwa_would_have_taken_over_after(
+    make_trainer,
+):
+    trainer = make_trainer(
+        run={"episodes": 1},
+        task={"max_steps": 6},
+        learner={"blocked_actions": "all", "blocked_distance": 0.17, "learning_starts": 100_000},
+    )
+    relabel_as_assisted(trainer, {3: (0.139, -0.8)})
+    asked = []
+
+    def collides(ranges, distance=None):
+        asked.append(distance)
+        return np.array([1, 0, 0, 0, 0], bool)  # the fast left turn, always
+
+    trainer.shield.collides = collides
+    stored = record_calls(trainer.replay, "add", lambda args, _: (int(args[1]), float(args[2]), bool(args[4])))
+    m = trainer.run_episode()
+    # the DQN's steps look at the takeover distance, the DWA's (step 3) at the collision distance
+    assert asked == [0.17, 0.17, None] + [0.17] * (m.steps - 3)
+    labels = [s for s in stored if s == (0, trainer.config.task.reward_collision, True)]
+    assert len(labels) >= m.steps  # one per step (and the DQN's own, if it took action 0 into a collision)
 
 
 def test_a_step_budget_ends_training_at_the_episode_where_the_steps_reach_it(make_trainer, tmp_path):

@@ -67,6 +67,9 @@ class LearnerConfig:
     blocked_actions: str = field(
         default="none", metadata=constraint(lambda s: s in BLOCKED_ACTIONS, f"one of {BLOCKED_ACTIONS}")
     )
+    # And on a step the DQN drove (with blocked_actions): the actions whose one-step arc brings the LiDAR within
+    # this distance, the arbiter's takeover distance, are stored as collisions too (0: none)
+    blocked_distance: float = field(default=0.0, metadata=constraint(non_negative, ">= 0 (m)"))
     double_dqn: bool = False
     dueling: bool = False
     fused: bool = True  # hand-written update where it applies (agent.py, fused.py); false: always autograd

@@ -6,7 +6,11 @@ collision when driving it for one control period, with the scan's returns as fix
 the task's collision distance of one of them: the step that would have ended the episode. Such a proposal is stored
 as what it would have been, a collision (the collision reward, terminal), as Saunders et al.'s blocker gives a
 blocked catastrophic action a negative reward to learn from ("Trial without Error", AAMAS 2018). Only a one-step
-outcome is labelled: what the action would have led to later is left to bootstrapping."""
+outcome is labelled: what the action would have led to later is left to bootstrapping.
+
+On a step the DQN drove, the same look with the arbiter's takeover distance (learner.blocked_distance) finds the
+actions after which the DWA would have taken over: with learner.takeover_terminal a takeover is a collision to the
+learner, so each of them is stored as the one the DQN took would be."""
 
 from __future__ import annotations
 
@@ -48,23 +52,23 @@ class OneStepShield:
                 positions[k, j] = dx + math.cos(a) * mx - math.sin(a) * my, dy + math.sin(a) * mx + math.cos(a) * my
         self.positions, self.mount = positions, np.array([mx, my])
 
-    def collides(self, ranges: np.ndarray) -> np.ndarray:
-        """(N_ACTIONS,) bool: which actions bring the LiDAR within the collision distance of a return this step.
-        Returns that are missing (inf, NaN, 0) or beyond range_max see nothing."""
+    def collides(self, ranges: np.ndarray, distance: float | None = None) -> np.ndarray:
+        """(N_ACTIONS,) bool: which actions bring the LiDAR within `distance` (default the collision distance) of a
+        return this step. Returns that are missing (inf, NaN, 0) or beyond range_max see nothing."""
         r = np.asarray(ranges, dtype=float)
         seen = np.isfinite(r) & (r > 0) & (r <= self.range_max)
         if not seen.any():
             return np.zeros(N_ACTIONS, dtype=bool)
         points = self.mount + np.stack([r[seen] * self.cos[seen], r[seen] * self.sin[seen]], axis=1)  # base frame
         gaps = np.linalg.norm(points[None, None, :, :] - self.positions[:, :, None, :], axis=-1)
-        return gaps.min(axis=(1, 2)) < self.collision_distance
+        return gaps.min(axis=(1, 2)) < (self.collision_distance if distance is None else distance)
 
-    def blocked(self, mode: str, proposed: int, ranges: np.ndarray) -> list[int]:
-        """The actions to store as collisions for a step the DWA drove: the DQN's proposal if it collides
-        (`proposed`), every action that collides (`all`), none (`none`, the paper)."""
+    def blocked(self, mode: str, proposed: int, ranges: np.ndarray, distance: float | None = None) -> list[int]:
+        """The actions to store as collisions: the DQN's proposal if it collides within `distance` (`proposed`),
+        every action that does (`all`), none (`none`, the paper)."""
         if mode == "none":
             return []
-        hits = self.collides(ranges)
+        hits = self.collides(ranges, distance)
         if mode == "proposed":
             return [proposed] if hits[proposed] else []
         return [k for k in range(N_ACTIONS) if hits[k]]

@@ -189,8 +189,11 @@ class Trainer:
             if self.learn:
                 if taken_over:
                     episode_return -= self.takeover_penalty.taken_over()
-                if step.assisted:  # what the DQN proposed from where the DWA drove: blocked from a collision?
-                    for blocked in self.shield.blocked(blocked_mode, action, ranges):
+                # What the DQN proposed from where the DWA drove, blocked from a collision? Where it drove itself,
+                # which actions would the DWA have taken over after (learner.blocked_distance)?
+                distance = None if step.assisted else cfg.learner.blocked_distance
+                if distance != 0.0:
+                    for blocked in self.shield.blocked(blocked_mode, action, ranges, distance):
                         self.takeover_penalty.label(obs, blocked, cfg.task.reward_collision, continues)
                         continues = True
                 if credited is None:

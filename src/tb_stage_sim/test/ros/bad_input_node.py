@@ -50,7 +50,10 @@ class TestBadInput(unittest.TestCase):
     def test_unknown_world_lists_available(self) -> None:
         proc = self._run_node("bad_world", "_world:=no_such_world")
         self.assertEqual(proc.returncode, 2, proc.stderr)
-        self.assertIn("unknown world 'no_such_world'; available worlds: arena_4x4, maze_physical", proc.stderr)
+        self.assertIn(
+            "unknown world 'no_such_world'; available worlds: arena_4x4, house, maze_physical, turtlebot3_world",
+            proc.stderr,
+        )
 
     def test_bad_mode_is_named(self) -> None:
         proc = self._run_node("bad_mode", "_mode:=fast")
