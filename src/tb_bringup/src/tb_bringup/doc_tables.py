@@ -42,12 +42,24 @@ def _interval(mean, ci, digits: int = 1) -> str:
     return f"{mean:.{digits}f} [{ci[0]:.{digits}f}, {ci[1]:.{digits}f}]"
 
 
+def _teaching(protocol: dict) -> str:
+    """The assisted arm's learner options that teach (docs/method.md), or the paper's learner."""
+    learner = {
+        **(protocol.get("overrides") or {}).get("learner", {}),
+        **(protocol.get("assisted_overrides") or {}).get("learner", {}),
+    }
+    parts = ["takeover terminal"] if learner.get("takeover_terminal") else []
+    if learner.get("blocked_actions", "none") != "none":
+        parts.append(f"blocked {learner['blocked_actions']}")
+    if learner.get("blocked_distance"):
+        parts.append(f"blocked at {learner['blocked_distance']} m")
+    return " + ".join(parts) or "the paper's learner"
+
+
 def _setting(protocol: dict) -> str:
-    learner = (protocol.get("overrides") or {}).get("learner", {})
-    teach = "takeover as collision" if learner.get("takeover_terminal") else "paper's reward"
     return (
         f"{protocol['world']}, {protocol['noise']}, {protocol['localization']}, {protocol['episodes']} ep., "
-        f"hand-back {protocol.get('hand_back', 'ours')}, {teach}"
+        f"hand-back {protocol.get('hand_back', 'ours')}, {_teaching(protocol)}"
     )
 
 
